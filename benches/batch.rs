@@ -9,7 +9,7 @@
 use std::path::PathBuf;
 
 use divan::{black_box, Bencher};
-use seatdyn::evaluation::sensitivity::{self, batch_checks, batch_grid, Plan, Shard, Vary};
+use seatdyn::validation::sensitivity::{self, batch_checks, batch_grid, Plan, Shard, Vary};
 use seatdyn::mechanics::System;
 use seatdyn::model::Model;
 

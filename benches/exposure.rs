@@ -4,7 +4,7 @@
 
 use std::f64::consts::PI;
 
-use seatdyn::evaluation::iso2631::{MetricsAccumulator, SignalMetrics, Weighting, WeightingFilter};
+use seatdyn::exposure::{MetricsAccumulator, SignalMetrics, Weighting, WeightingFilter};
 
 const FS_HZ: f64 = 1000.0;
 const DURATION_S: f64 = 3600.0;

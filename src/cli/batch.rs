@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use seatdyn::evaluation::sensitivity::{self, batch_checks, batch_grid, Plan, Shard, Vary};
+use seatdyn::validation::sensitivity::{self, batch_checks, batch_grid, Plan, Shard, Vary};
 use seatdyn::model::Model;
 use seatdyn::output::variants;
 

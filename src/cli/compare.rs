@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use seatdyn::evaluation::compare::{compare_posture, write_csv, CompareOptions, Spectrum};
+use seatdyn::validation::compare::{compare_posture, write_csv, CompareOptions, Spectrum};
 
 /// Compare postures: one CSV row each, with the apparent-mass and seat-to-head peaks, the 1-DoF fit of
 /// the normalised apparent mass, the first three modes, static support loads and, with `--spectrum`, a

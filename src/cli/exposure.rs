@@ -1,11 +1,11 @@
 //! `seatdyn exposure`: ISO 2631-1 evaluation of a record. Parses arguments, calls
-//! `seatdyn::evaluation::iso2631::evaluate_record`, prints the summary and writes the requested files.
+//! `seatdyn::exposure::evaluate_record`, prints the summary and writes the requested files.
 
 use std::path::PathBuf;
 
 use anyhow::Context;
-use seatdyn::evaluation::iso2631::third_octave;
-use seatdyn::evaluation::iso2631::{
+use seatdyn::exposure::third_octave;
+use seatdyn::exposure::{
     evaluate_record, ExposureReport, ExposureRequest, SeatSpec, SignalSpec,
 };
 use seatdyn::output::atomic::write_atomic;

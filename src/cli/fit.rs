@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use seatdyn::evaluation::fit::{
+use seatdyn::validation::fit::{
     fit, parse_param, write_fitted, FitOptions, FitProblem, FitReport, Target,
 };
 use seatdyn::model::Model;
@@ -64,7 +64,7 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
     anyhow::ensure!(args.starts >= 1, "--starts must be at least 1");
     // Refuse before minutes of fitting, not after.
     anyhow::ensure!(
-        !seatdyn::evaluation::fit::same_file(&args.posture, &args.output),
+        !seatdyn::validation::fit::same_file(&args.posture, &args.output),
         "-o {} is the input posture\n  hint: write the fitted posture to a new file (the input is never overwritten)",
         args.output.display()
     );

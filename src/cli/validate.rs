@@ -4,9 +4,9 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use seatdyn::evaluation::datasets::{load_dir, Dataset};
-use seatdyn::evaluation::softening::{softening_check, SOFTENING_POSTURE};
-use seatdyn::evaluation::validation::{
+use seatdyn::validation::datasets::{load_dir, Dataset};
+use seatdyn::validation::softening::{softening_check, SOFTENING_POSTURE};
+use seatdyn::validation::checks::{
     all_passed, cross_posture_checks, dataset_checks, posture_checks, posture_response, status,
     CheckResult, CurveComparison, PostureResponse,
 };
@@ -242,7 +242,7 @@ struct CurveRow<'a> {
     status: &'static str,
     note: &'a str,
     plot: Option<String>,
-    metrics: Option<&'a seatdyn::evaluation::datasets::CurveMetrics>,
+    metrics: Option<&'a seatdyn::validation::datasets::CurveMetrics>,
 }
 
 fn write_report(

@@ -12,7 +12,7 @@ use plotters::prelude::*;
 use super::atomic::write_atomic;
 use super::frf_csv::unwrapped_phase_deg;
 use crate::analysis::eigen::C64;
-use crate::evaluation::validation::{
+use crate::validation::checks::{
     fairley_griffin_normalised_am, unit, CurveComparison, PostureResponse, FAIRLEY_GRIFFIN_F0_HZ,
     FAIRLEY_GRIFFIN_ZETA,
 };
@@ -396,8 +396,8 @@ pub fn curve_figure(c: &CurveComparison) -> Option<Figure> {
 /// The posture comparison (`seatdyn compare --plot`): |AM_seat_pan_z| over |T_head_z| of every posture.
 /// Colours cycle through the palette; from the seventh posture on, the lines are dashed so that no two
 /// postures look alike.
-pub fn compare_figure(curves: &[crate::evaluation::compare::Curves]) -> Figure {
-    let series = |get: fn(&crate::evaluation::compare::Curves) -> &[f64]| {
+pub fn compare_figure(curves: &[crate::validation::compare::Curves]) -> Figure {
+    let series = |get: fn(&crate::validation::compare::Curves) -> &[f64]| {
         curves
             .iter()
             .enumerate()

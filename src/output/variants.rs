@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::atomic::write_atomic;
-use crate::evaluation::sensitivity::{summarise, CheckRow, ParameterRow, Plan, Shard};
+use crate::validation::sensitivity::{summarise, CheckRow, ParameterRow, Plan, Shard};
 
 /// A shard's plan file: the study's plan and which shard this is.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

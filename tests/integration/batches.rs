@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use seatdyn::evaluation::sensitivity::{
+use seatdyn::validation::sensitivity::{
     self, batch_checks, batch_grid, factor, pearson, percentile, Plan, Shard, Vary,
 };
 use seatdyn::mechanics::System;

@@ -4,9 +4,9 @@
 use std::path::{Path, PathBuf};
 
 use seatdyn::analysis::{frequency_response, linearise, modes, Method};
-use seatdyn::evaluation::compare::{compare_posture, csv_row, header, CompareOptions, Spectrum};
-use seatdyn::evaluation::iso2631::weighting::Weighting;
-use seatdyn::evaluation::validation::grid;
+use seatdyn::validation::compare::{compare_posture, csv_row, header, CompareOptions, Spectrum};
+use seatdyn::exposure::weighting::Weighting;
+use seatdyn::validation::checks::grid;
 use seatdyn::mechanics::System;
 use seatdyn::model::Model;
 

@@ -7,8 +7,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use seatdyn::analysis::eigen::C64;
-use seatdyn::evaluation::datasets::{compare, CsvLayout, Dataset, ModelCurve};
-use seatdyn::evaluation::validation::{dataset_checks, posture_response, status, PostureResponse};
+use seatdyn::validation::datasets::{compare, CsvLayout, Dataset, ModelCurve};
+use seatdyn::validation::checks::{dataset_checks, posture_response, status, PostureResponse};
 use seatdyn::mechanics::System;
 use seatdyn::model::Model;
 

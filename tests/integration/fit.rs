@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use seatdyn::evaluation::fit::{
+use seatdyn::validation::fit::{
     features, fit, fit_grid, parse_param, write_fitted, FitError, FitOptions, FitProblem, Target,
 };
 use seatdyn::mechanics::System;

@@ -3,15 +3,15 @@
 use std::f64::consts::{PI, SQRT_2};
 use std::io::Write;
 
-use seatdyn::evaluation::iso2631::comfort::{
+use seatdyn::exposure::comfort::{
     comfort_reactions, vector_sum_rms, vector_sum_vdv, ComfortReaction,
 };
-use seatdyn::evaluation::iso2631::daily::{
+use seatdyn::exposure::daily::{
     a8, daily_vdv, vdv_for_duration, DailyAssessment, Exposure,
 };
-use seatdyn::evaluation::iso2631::metrics::MetricsAccumulator;
-use seatdyn::evaluation::iso2631::third_octave::{band_centre_hz, ThirdOctaveAnalyser};
-use seatdyn::evaluation::iso2631::{
+use seatdyn::exposure::metrics::MetricsAccumulator;
+use seatdyn::exposure::third_octave::{band_centre_hz, ThirdOctaveAnalyser};
+use seatdyn::exposure::{
     evaluate_record, seat_from_frf, seat_from_frf_bands, ExposureRequest, SeatSpec, SignalSpec,
     Weighting, WeightingFilter, ALL_WEIGHTINGS,
 };
@@ -148,7 +148,7 @@ fn the_digital_filter_follows_the_analytic_response_at_several_sampling_rates() 
 }
 
 /// Metrics of `a sin(2πft)` sampled at `fs` for `t_s` seconds, unweighted.
-fn sine_metrics(a: f64, f: f64, fs: f64, t_s: f64) -> seatdyn::evaluation::iso2631::SignalMetrics {
+fn sine_metrics(a: f64, f: f64, fs: f64, t_s: f64) -> seatdyn::exposure::SignalMetrics {
     let mut acc = MetricsAccumulator::new(fs);
     for i in 0..(t_s * fs).round() as usize {
         acc.push(a * (2.0 * PI * f * i as f64 / fs).sin());

@@ -2,7 +2,7 @@
 //! nonlinear time response) at two magnitudes. A body without a softening law shows no shift; a cubic
 //! softening buttock spring lowers the resonance at the higher magnitude.
 
-use seatdyn::evaluation::softening::{magnitude_softening, SofteningTest};
+use seatdyn::validation::softening::{magnitude_softening, SofteningTest};
 use seatdyn::mechanics::System;
 use seatdyn::model::Model;
 

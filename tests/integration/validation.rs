@@ -6,7 +6,7 @@ use std::path::Path;
 use std::process::Command;
 
 use seatdyn::analysis::eigen::C64;
-use seatdyn::evaluation::validation::{fit_1dof, grid, validate_posture, validate_postures};
+use seatdyn::validation::checks::{fit_1dof, grid, validate_posture, validate_postures};
 use seatdyn::mechanics::System;
 use seatdyn::model::Model;
 

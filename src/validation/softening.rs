@@ -7,7 +7,7 @@
 //! shows no shift; the check then fails, as it should.
 
 use super::peak::parabolic_peak;
-use super::validation::CheckResult;
+use super::checks::CheckResult;
 use crate::analysis::excitation::Excitations;
 use crate::analysis::integrator::{simulate, SimulationOptions};
 use crate::analysis::measured_frf::estimate;

@@ -11,7 +11,7 @@ use std::collections::HashMap;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::validation::{cross_posture_checks, posture_checks, posture_response_on, CheckResult};
+use super::checks::{cross_posture_checks, posture_checks, posture_response_on, CheckResult};
 use crate::mechanics::System;
 use crate::model::parameters::{self, Parameter};
 use crate::model::Model;

@@ -1,4 +1,5 @@
-//! ISO 2631-1 / ISO 8041 evaluation of whole-body vibration: frequency weightings (analytic and digital), the
+//! Exposure: the ISO 2631-1 / ISO 8041 evaluation of whole-body vibration that a person receives, from a
+//! measured or simulated record or from an FRF: frequency weightings (analytic and digital), the
 //! metrics of a weighted signal (a_w, running r.m.s., MTVV, VDV, eVDV, crest factor, MSDV), vector sums and daily
 //! exposure (A(8), Directive 2002/44/EC, annex B), comfort (annex C), SEAT and one-third-octave spectra, and
 //! a streaming reader that evaluates records of any length in one pass and constant memory.
@@ -6,6 +7,9 @@
 //! Units: accelerations in m/s² (rad/s² for rotation), VDV in m/s^1.75, MSDV in m/s^1.5, frequencies in Hz at
 //! the interfaces (rad/s inside the filter design), durations in s (exposure periods in h).
 //! See docs/iso2631.md for the definitions, the filter design and its measured accuracy.
+//!
+//! It depends on nothing else in the crate (records and signals in, metrics out), so a measured record can
+//! be evaluated without a body model; [`crate::validation`] and the CLI use it.
 
 pub mod comfort;
 pub mod daily;

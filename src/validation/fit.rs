@@ -15,9 +15,9 @@ use rayon::prelude::*;
 
 use crate::analysis::eigen::C64;
 use crate::analysis::{frequency_response, linearise, Frf, LinearModel, Method};
-use crate::evaluation::datasets::{compare, Dataset, ModelCurve};
-use crate::evaluation::peak::parabolic_peak;
-use crate::evaluation::validation::fit_1dof;
+use crate::validation::datasets::{compare, Dataset, ModelCurve};
+use crate::validation::peak::parabolic_peak;
+use crate::validation::checks::fit_1dof;
 use crate::mechanics::System;
 use crate::model::parameters::{self, Edit, Parameter, SpringRef};
 use crate::model::Model;
@@ -158,7 +158,7 @@ pub enum TargetKind {
     SthtPeakHz(f64),
     /// |AM(0.5 Hz)| against the static seat-pan load / g: (|AM| − m_s)/m_s.
     AmStatic,
-    /// A curve dataset (src/evaluation/datasets.rs): its relative r.m.s. magnitude error
+    /// A curve dataset (src/validation/datasets.rs): its relative r.m.s. magnitude error
     /// √(mean(|H| − m)²)/√(mean m²) over the data points inside 0.5–20 Hz (datasets::compare).
     Dataset(Box<Dataset>),
 }

@@ -20,7 +20,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::analysis::eigen::C64;
 use crate::analysis::Frf;
-use crate::evaluation::peak::parabolic_peak;
+use crate::validation::peak::parabolic_peak;
 use crate::model::LoadError;
 
 /// The fewest points a curve may have: a peak needs a sample on either side of it.

@@ -7,10 +7,10 @@ use std::path::{Path, PathBuf};
 
 use crate::analysis::eigen::C64;
 use crate::analysis::{frequency_response, linearise, modes, Method};
-use crate::evaluation::fit::{features_of, Features};
-use crate::evaluation::iso2631::seat::seat_from_frf;
-use crate::evaluation::iso2631::weighting::Weighting;
-use crate::evaluation::validation::grid;
+use crate::validation::fit::{features_of, Features};
+use crate::exposure::seat::seat_from_frf;
+use crate::exposure::weighting::Weighting;
+use crate::validation::checks::grid;
 use crate::mechanics::System;
 use crate::model::LoadError;
 

@@ -314,7 +314,7 @@ impl WeightingFilter {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::evaluation::iso2631::weighting::ALL_WEIGHTINGS;
+    use crate::exposure::weighting::ALL_WEIGHTINGS;
 
     /// Largest relative magnitude error and phase error (deg) of the digital filter against the analytic
     /// response over log-spaced frequencies from 0.05 Hz (or f1/2) to `f_max`.
