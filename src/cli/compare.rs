@@ -3,7 +3,8 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use seatdyn::validation::compare::{compare_posture, write_csv, CompareOptions, Spectrum};
+use seatdyn::output::compare_csv::write_csv;
+use seatdyn::validation::compare::{compare_posture, CompareOptions, Spectrum};
 
 /// Compare postures: one CSV row each, with the apparent-mass and seat-to-head peaks, the 1-DoF fit of
 /// the normalised apparent mass, the first three modes, static support loads and, with `--spectrum`, a

@@ -4,11 +4,12 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use seatdyn::exposure::third_octave;
 use seatdyn::exposure::{
     evaluate_record, ExposureReport, ExposureRequest, SeatSpec, SignalSpec,
 };
 use seatdyn::output::atomic::write_atomic;
+use seatdyn::output::plots::{third_octave_figure, write_svg};
+use seatdyn::output::third_octave_csv;
 
 /// Arguments of `seatdyn exposure`.
 #[derive(clap::Args, Debug)]
@@ -63,11 +64,11 @@ pub fn run(args: &ExposureArgs) -> anyhow::Result<()> {
     let names: Vec<String> = report.signals.iter().map(|s| s.column.clone()).collect();
     if let Some(spectra) = &report.third_octave {
         if let Some(path) = &args.third_octave {
-            write_atomic(path, |w| third_octave::write_csv(w, &names, spectra))
+            write_atomic(path, |w| third_octave_csv::write_csv(w, &names, spectra))
                 .with_context(|| format!("writing {}", path.display()))?;
         }
         if let Some(path) = &args.plot {
-            write_atomic(path, |w| third_octave::write_svg(w, &names, spectra))
+            write_svg(path, &third_octave_figure(&names, spectra))
                 .with_context(|| format!("writing {}", path.display()))?;
         }
     }

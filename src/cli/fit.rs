@@ -2,10 +2,10 @@
 
 use std::path::PathBuf;
 
-use seatdyn::validation::fit::{
-    fit, parse_param, write_fitted, FitOptions, FitProblem, FitReport, Target,
-};
 use seatdyn::model::Model;
+use seatdyn::output::atomic::same_file;
+use seatdyn::output::fitted_posture::write_fitted;
+use seatdyn::validation::fit::{fit, parse_param, FitOptions, FitProblem, FitReport, Target};
 
 /// Fit stiffness and damping values of a posture to targets, and write the fitted posture to a new file.
 ///
@@ -64,7 +64,7 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
     anyhow::ensure!(args.starts >= 1, "--starts must be at least 1");
     // Refuse before minutes of fitting, not after.
     anyhow::ensure!(
-        !seatdyn::validation::fit::same_file(&args.posture, &args.output),
+        !same_file(&args.posture, &args.output),
         "-o {} is the input posture\n  hint: write the fitted posture to a new file (the input is never overwritten)",
         args.output.display()
     );

@@ -4,6 +4,7 @@
 
 use std::io::{self, Write};
 
+use super::table::Num;
 use crate::analysis::Frf;
 
 /// The CSV header.
@@ -47,12 +48,13 @@ pub fn write_frf_csv(frf: &Frf, out: &mut dyn Write) -> io::Result<()> {
                 let v = frf.get(i, q)[f];
                 writeln!(
                     out,
-                    "{input},{freq},{},{},{},{},{}",
+                    "{input},{},{},{},{},{},{}",
+                    Num(*freq),
                     quantity.name,
-                    v.norm(),
-                    phases[q][f],
-                    v.re,
-                    v.im
+                    Num(v.norm()),
+                    Num(phases[q][f]),
+                    Num(v.re),
+                    Num(v.im)
                 )?;
             }
         }
@@ -72,13 +74,14 @@ pub fn write_measured_csv(
             let v = m.values[q][f];
             writeln!(
                 out,
-                "{},{freq},{name},{},{},{},{},{}",
+                "{},{},{name},{},{},{},{},{}",
                 m.input,
-                v.norm(),
-                phases[q][f],
-                v.re,
-                v.im,
-                m.coherence[q][f]
+                Num(*freq),
+                Num(v.norm()),
+                Num(phases[q][f]),
+                Num(v.re),
+                Num(v.im),
+                Num(m.coherence[q][f])
             )?;
         }
     }

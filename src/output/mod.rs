@@ -1,11 +1,16 @@
-//! Outputs: tables (CSV/JSON) and files, always written atomically.
+//! Outputs: everything the library writes — CSV/JSON tables, SVG plots (plotters), the validation report,
+//! fitted postures, Rerun recordings, MJCF — always atomically. The rooms below compute; this one writes.
 
 pub mod atomic;
+pub mod compare_csv;
+pub mod fitted_posture;
 pub mod frf_csv;
 pub mod mjcf;
 pub mod modes_csv;
 pub mod plots;
 pub mod recording;
+pub mod report;
 pub mod table;
+pub mod third_octave_csv;
 pub mod trajectory_csv;
 pub mod variants;

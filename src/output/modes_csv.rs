@@ -3,6 +3,7 @@
 
 use std::io::{self, Write};
 
+use super::table::Num;
 use crate::analysis::Mode;
 use crate::model::Model;
 
@@ -14,9 +15,9 @@ pub fn write_modes_csv(modes: &[Mode], out: &mut dyn Write) -> io::Result<()> {
             out,
             "{},{},{},{}",
             i + 1,
-            m.frequency_hz,
-            m.damping_ratio,
-            m.undamped_frequency_hz
+            Num(m.frequency_hz),
+            Num(m.damping_ratio),
+            Num(m.undamped_frequency_hz)
         )?;
     }
     Ok(())
@@ -33,10 +34,10 @@ pub fn write_shapes_csv(model: &Model, modes: &[Mode], out: &mut dyn Write) -> i
                 "{},{},{},{},{},{}",
                 i + 1,
                 model.dofs[d].name,
-                v.norm(),
-                phase,
-                v.re,
-                v.im
+                Num(v.norm()),
+                Num(phase),
+                Num(v.re),
+                Num(v.im)
             )?;
         }
     }

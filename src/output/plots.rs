@@ -12,10 +12,11 @@ use plotters::prelude::*;
 use super::atomic::write_atomic;
 use super::frf_csv::unwrapped_phase_deg;
 use crate::analysis::eigen::C64;
+use crate::exposure::third_octave::BandLevel;
 use crate::validation::checks::{
-    fairley_griffin_normalised_am, unit, CurveComparison, PostureResponse, FAIRLEY_GRIFFIN_F0_HZ,
-    FAIRLEY_GRIFFIN_ZETA,
+    fairley_griffin_normalised_am, unit, CurveComparison, PostureResponse,
 };
+use crate::validation::targets::Targets;
 
 /// The frequency range of every plot (Hz): the band of the whole-body vibration studies.
 pub const FREQ_RANGE: (f64, f64) = (0.5, 20.0);
@@ -65,6 +66,8 @@ pub struct Panel {
     pub series: Vec<Series>,
     /// Start the y axis at zero (magnitudes) rather than at the smallest value.
     pub from_zero: bool,
+    /// A logarithmic y axis (spectra spanning decades): values ≤ 0 are not drawn.
+    pub log_y: bool,
 }
 
 /// A figure: a title and panels stacked vertically, sharing the frequency axis.
@@ -74,6 +77,52 @@ pub struct Figure {
     pub title: String,
     /// Panels, top to bottom.
     pub panels: Vec<Panel>,
+    /// The shared frequency axis.
+    pub x_axis: FreqAxis,
+}
+
+/// A logarithmic frequency axis: its range and the labelled and unlabelled gridlines (Hz).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FreqAxis {
+    /// Range (Hz).
+    pub range: (f64, f64),
+    /// Labelled gridlines (Hz).
+    pub ticks: Vec<f64>,
+    /// Unlabelled gridlines (Hz).
+    pub minor: Vec<f64>,
+}
+
+impl FreqAxis {
+    /// 0.5–20 Hz, the band of the whole-body vibration studies.
+    pub fn whole_body() -> FreqAxis {
+        FreqAxis {
+            range: FREQ_RANGE,
+            ticks: FREQ_TICKS.to_vec(),
+            minor: FREQ_MINOR.to_vec(),
+        }
+    }
+
+    /// `lo`–`hi` Hz with gridlines at 1, 2 and 5 per decade (labelled) and the other integers (not).
+    pub fn decades(lo: f64, hi: f64) -> FreqAxis {
+        let (mut ticks, mut minor) = (Vec::new(), Vec::new());
+        for d in lo.log10().floor() as i32..=hi.log10().ceil() as i32 {
+            for m in 1..10 {
+                let f = m as f64 * 10f64.powi(d);
+                if (lo..=hi).contains(&f) {
+                    if [1, 2, 5].contains(&m) { ticks.push(f) } else { minor.push(f) }
+                }
+            }
+        }
+        FreqAxis {
+            range: (lo, hi),
+            ticks,
+            minor,
+        }
+    }
+
+    fn contains(&self, f: f64) -> bool {
+        (self.range.0..=self.range.1).contains(&f)
+    }
 }
 
 /// Line colours in series order: a colour-blind-safe palette (Okabe & Ito), black first for reference.
@@ -104,22 +153,35 @@ fn tick(v: &f64) -> String {
 const FREQ_TICKS: [f64; 6] = [0.5, 1.0, 2.0, 5.0, 10.0, 20.0];
 const FREQ_MINOR: [f64; 11] = [0.6, 0.7, 0.8, 0.9, 1.5, 3.0, 4.0, 6.0, 7.0, 8.0, 9.0];
 
+/// The value a series draws at: its log10 on a logarithmic axis (where values ≤ 0 are not drawn).
+fn plotted(p: &Panel, v: f64) -> Option<f64> {
+    if p.log_y {
+        (v > 0.0 && v.is_finite()).then(|| v.log10())
+    } else {
+        v.is_finite().then_some(v)
+    }
+}
+
+/// The points of `s` drawn in panel `p` on `axis`: inside its range, finite (and positive on a log axis).
+fn points(p: &Panel, s: &Series, axis: &FreqAxis) -> Vec<(f64, f64)> {
+    s.freqs
+        .iter()
+        .zip(&s.values)
+        .filter(|(f, _)| axis.contains(**f))
+        .filter_map(|(f, v)| Some((*f, plotted(p, *v)?)))
+        .collect()
+}
+
 /// The y range of a panel over the visible frequencies: 5 % margins, and when the panel carries the
 /// legend, a band on top for it so that it never hides a peak.
-fn y_range(p: &Panel, legend: bool) -> (f64, f64) {
-    let visible = p.series.iter().flat_map(|s| {
-        s.freqs
-            .iter()
-            .zip(&s.values)
-            .filter(|(f, v)| (FREQ_RANGE.0..=FREQ_RANGE.1).contains(*f) && v.is_finite())
-            .map(|(_, v)| *v)
-    });
+fn y_range(p: &Panel, axis: &FreqAxis, legend: bool) -> (f64, f64) {
+    let visible = p.series.iter().flat_map(|s| points(p, s, axis)).map(|(_, v)| v);
     let (lo, hi) = visible.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
         (a.min(v), b.max(v))
     });
     let (lo, hi) = if lo.is_finite() { (lo, hi) } else { (0.0, 1.0) };
     let span = (hi - lo).max(1e-9 * hi.abs().max(1.0));
-    let lo = if p.from_zero && lo >= 0.0 {
+    let lo = if p.from_zero && !p.log_y && lo >= 0.0 {
         0.0
     } else {
         lo - 0.05 * span
@@ -132,6 +194,11 @@ fn y_range(p: &Panel, legend: bool) -> (f64, f64) {
         0.0
     };
     (lo, lo + (hi - lo) / (1.0 - band.min(0.6)))
+}
+
+/// Tick labels of a logarithmic axis drawn as log10 values: the value itself, `3e-4`.
+fn log_tick(v: &f64) -> String {
+    format!("{:.0e}", 10f64.powf(*v))
 }
 
 type PlotResult<T> = Result<T, Box<dyn std::error::Error>>;
@@ -150,16 +217,18 @@ fn draw(fig: &Figure, svg: &mut String, height: u32) -> PlotResult<()> {
     let root = root.titled(&fig.title, ("sans-serif", 28))?;
     let areas = root.split_evenly((fig.panels.len().max(1), 1));
     for (k, (panel, area)) in fig.panels.iter().zip(&areas).enumerate() {
-        let (y0, y1) = y_range(panel, k == 0);
+        let axis = &fig.x_axis;
+        let (y0, y1) = y_range(panel, axis, k == 0);
+        let y_tick: &dyn Fn(&f64) -> String = if panel.log_y { &log_tick } else { &tick };
         let mut chart = ChartBuilder::on(area)
             .margin(12)
             .x_label_area_size(48)
             .y_label_area_size(72)
             .build_cartesian_2d(
-                (FREQ_RANGE.0..FREQ_RANGE.1)
+                (axis.range.0..axis.range.1)
                     .log_scale()
-                    .with_key_points(FREQ_TICKS.to_vec())
-                    .with_light_points(FREQ_MINOR),
+                    .with_key_points(axis.ticks.clone())
+                    .with_light_points(axis.minor.clone()),
                 y0..y1,
             )?;
         chart
@@ -167,7 +236,7 @@ fn draw(fig: &Figure, svg: &mut String, height: u32) -> PlotResult<()> {
             .x_desc("frequency (Hz)")
             .y_desc(panel.y_label.as_str())
             .x_label_formatter(&tick)
-            .y_label_formatter(&tick)
+            .y_label_formatter(y_tick)
             .label_style(("sans-serif", 18))
             .axis_desc_style(("sans-serif", 20))
             .y_max_light_lines(1)
@@ -176,13 +245,7 @@ fn draw(fig: &Figure, svg: &mut String, height: u32) -> PlotResult<()> {
             .draw()?;
         for (i, s) in panel.series.iter().enumerate() {
             let colour = COLOURS[i % COLOURS.len()];
-            let pts: Vec<(f64, f64)> = s
-                .freqs
-                .iter()
-                .zip(&s.values)
-                .filter(|(f, v)| (FREQ_RANGE.0..=FREQ_RANGE.1).contains(*f) && v.is_finite())
-                .map(|(f, v)| (*f, *v))
-                .collect();
+            let pts = points(panel, s, axis);
             let style = colour.stroke_width(2);
             let drawn = match s.style {
                 Style::Line => chart.draw_series(LineSeries::new(pts, style))?,
@@ -219,6 +282,34 @@ fn draw(fig: &Figure, svg: &mut String, height: u32) -> PlotResult<()> {
     Ok(())
 }
 
+/// The one-third-octave spectra of several signals (`seatdyn exposure --plot`): band r.m.s. against band
+/// centre frequency, both on logarithmic axes, over the bands analysed.
+pub fn third_octave_figure(names: &[String], spectra: &[Vec<BandLevel>]) -> Figure {
+    let bands = spectra.iter().flatten();
+    let lo = bands.clone().map(|l| l.lower_hz).fold(f64::INFINITY, f64::min);
+    let hi = bands.map(|l| l.upper_hz).fold(0.0, f64::max);
+    let (lo, hi) = if lo < hi { (lo, hi) } else { (0.1, 400.0) };
+    let series = names
+        .iter()
+        .zip(spectra)
+        .map(|(n, sp)| {
+            let f: Vec<f64> = sp.iter().map(|l| l.centre_hz).collect();
+            let v: Vec<f64> = sp.iter().map(|l| l.rms).collect();
+            Series::new(n.as_str(), &f, v, Style::Line)
+        })
+        .collect();
+    Figure {
+        title: "one-third-octave band r.m.s. (unweighted)".into(),
+        panels: vec![Panel {
+            y_label: "band r.m.s. (m/s²)".into(),
+            series,
+            from_zero: false,
+            log_y: true,
+        }],
+        x_axis: FreqAxis::decades(lo, hi),
+    }
+}
+
 /// Renders `fig` and writes it to `path` atomically.
 pub fn write_svg(path: &Path, fig: &Figure) -> std::io::Result<()> {
     let svg = render_svg(fig).map_err(std::io::Error::other)?;
@@ -235,11 +326,13 @@ fn bode(y_label: &str, curves: &[(String, &[f64], Vec<C64>, Style)]) -> Vec<Pane
     };
     vec![
         Panel {
+            log_y: false,
             y_label: y_label.into(),
             series: series(&|v| v.iter().map(|z| z.norm()).collect()),
             from_zero: true,
         },
         Panel {
+            log_y: false,
             y_label: "phase (deg)".into(),
             series: series(&|v| unwrapped_phase_deg(v)),
             from_zero: false,
@@ -261,7 +354,7 @@ pub fn posture_figures(resp: &PostureResponse) -> Vec<(String, Figure)> {
             "|AM_seat_pan_z| (kg)",
             &[(model.clone(), f, am.to_vec(), Style::Line)],
         );
-        mark_peak_and_band(&mut panels[0], f, am, "kg");
+        mark_peak_and_band(&mut panels[0], f, am, "kg", "am_principal_resonance");
         if let Some(kg) = resp.static_seat_pan_kg {
             panels[0].series.push(Series::new(
                 format!("static seat-pan load / g = {kg:.1} kg"),
@@ -273,38 +366,45 @@ pub fn posture_figures(resp: &PostureResponse) -> Vec<(String, Figure)> {
         out.push((
             format!("{p}-am_seat_pan_z"),
             Figure {
+                x_axis: FreqAxis::whole_body(),
                 title: format!("{p}: apparent mass at the seat pan, vertical"),
                 panels,
             },
         ));
-        let norm: Vec<C64> = am.iter().map(|z| z / am[0]).collect();
-        let fg: Vec<C64> = f
-            .iter()
-            .map(|&x| fairley_griffin_normalised_am(x))
-            .collect();
-        let fg_name = format!(
-            "Fairley & Griffin (1989) 1-DoF, f0 = {FAIRLEY_GRIFFIN_F0_HZ} Hz, zeta = {FAIRLEY_GRIFFIN_ZETA}, m0 = 0"
-        );
-        out.push((
-            format!("{p}-am_normalised"),
-            Figure {
-                title: format!("{p}: apparent mass normalised at {:.1} Hz", f[0]),
-                panels: bode(
-                    "|AM| / |AM(0.5 Hz)| (-)",
-                    &[
-                        (model.clone(), f, norm, Style::Line),
-                        (fg_name, f, fg, Style::Dashed),
-                    ],
-                ),
-            },
-        ));
+        // The shipped targets always hold the 1-DoF entry (a unit test parses them).
+        if let Ok(target) = Targets::shipped().one_dof() {
+            let norm: Vec<C64> = am.iter().map(|z| z / am[0]).collect();
+            let fg: Vec<C64> = f
+                .iter()
+                .map(|&x| fairley_griffin_normalised_am(&target, x))
+                .collect();
+            let fg_name = format!(
+                "Fairley & Griffin (1989) 1-DoF, f0 = {} Hz, zeta = {}, m0 = 0",
+                target.f0_hz, target.zeta
+            );
+            out.push((
+                format!("{p}-am_normalised"),
+                Figure {
+                    x_axis: FreqAxis::whole_body(),
+                    title: format!("{p}: apparent mass normalised at {:.1} Hz", f[0]),
+                    panels: bode(
+                        "|AM| / |AM(0.5 Hz)| (-)",
+                        &[
+                            (model.clone(), f, norm, Style::Line),
+                            (fg_name, f, fg, Style::Dashed),
+                        ],
+                    ),
+                },
+            ));
+        }
     }
     if let Some(t) = resp.get("seat:z", "T_head_z") {
         let mut panels = bode("|T_head_z| (-)", &[(model, f, t.to_vec(), Style::Line)]);
-        mark_peak_and_band(&mut panels[0], f, t, "");
+        mark_peak_and_band(&mut panels[0], f, t, "", "stht_principal_resonance");
         out.push((
             format!("{p}-t_head_z"),
             Figure {
+                x_axis: FreqAxis::whole_body(),
                 title: format!("{p}: seat-to-head transmissibility, vertical"),
                 panels,
             },
@@ -313,9 +413,9 @@ pub fn posture_figures(resp: &PostureResponse) -> Vec<(String, Figure)> {
     out
 }
 
-/// Adds the largest magnitude as a marker and the 4–6 Hz target band of the resonance checks as a
+/// Adds the largest magnitude as a marker and the target band of resonance check `id` (targets.yaml) as a
 /// dashed bracket to a magnitude panel, so a reader sees why a check passed or failed.
-fn mark_peak_and_band(panel: &mut Panel, f: &[f64], h: &[C64], unit: &str) {
+fn mark_peak_and_band(panel: &mut Panel, f: &[f64], h: &[C64], unit: &str, id: &str) {
     let mag: Vec<f64> = h.iter().map(|z| z.norm()).collect();
     let Some((i, m)) = mag
         .iter()
@@ -326,12 +426,14 @@ fn mark_peak_and_band(panel: &mut Panel, f: &[f64], h: &[C64], unit: &str) {
         return;
     };
     let top = 1.02 * m;
-    panel.series.push(Series::new(
-        "target band of the resonance checks, 4-6 Hz",
-        &[4.0, 4.0, 6.0, 6.0],
-        vec![0.0, top, top, 0.0],
-        Style::Dashed,
-    ));
+    if let Ok([lo, hi]) = Targets::shipped().band_hz(id) {
+        panel.series.push(Series::new(
+            format!("target band of the resonance checks, {lo}-{hi} Hz"),
+            &[lo, lo, hi, hi],
+            vec![0.0, top, top, 0.0],
+            Style::Dashed,
+        ));
+    }
     panel.series.push(Series::new(
         format!("largest value: {m:.3} {unit} at {:.2} Hz", f[i]).replace("  ", " "),
         &[f[i]],
@@ -354,6 +456,7 @@ pub fn curve_figure(c: &CurveComparison) -> Option<Figure> {
         unit(&d.quantity, d.normalised)
     );
     let mut panels = vec![Panel {
+        log_y: false,
         y_label: y,
         series: vec![
             Series::new(
@@ -368,6 +471,7 @@ pub fn curve_figure(c: &CurveComparison) -> Option<Figure> {
     }];
     if let Some(ph) = &d.phase_deg {
         panels.push(Panel {
+            log_y: false,
             y_label: "phase (deg)".into(),
             series: vec![
                 Series::new(
@@ -382,6 +486,7 @@ pub fn curve_figure(c: &CurveComparison) -> Option<Figure> {
         });
     }
     Some(Figure {
+        x_axis: FreqAxis::whole_body(),
         // The file stem is in the legend: a title with it too would not fit the width.
         title: format!(
             "{}{}, posture {}",
@@ -413,14 +518,17 @@ pub fn compare_figure(curves: &[crate::validation::compare::Curves]) -> Figure {
             .collect()
     };
     Figure {
+        x_axis: FreqAxis::whole_body(),
         title: "Posture comparison, vertical seat vibration (seat:z)".into(),
         panels: vec![
             Panel {
+                log_y: false,
                 y_label: "|AM_seat_pan_z| (kg)".into(),
                 series: series(|c| &c.am),
                 from_zero: true,
             },
             Panel {
+                log_y: false,
                 y_label: "|T_head_z| (-)".into(),
                 series: series(|c| &c.stht),
                 from_zero: true,
@@ -437,8 +545,10 @@ mod tests {
     fn a_figure_renders_text_without_fonts() {
         let f = [0.5, 1.0, 5.0, 20.0];
         let fig = Figure {
+            x_axis: FreqAxis::whole_body(),
             title: "T & AM".into(),
             panels: vec![Panel {
+                log_y: false,
                 y_label: "|T| (-)".into(),
                 series: vec![
                     Series::new("model", &f, vec![1.0, 1.1, 2.0, 0.3], Style::Line),

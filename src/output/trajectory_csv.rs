@@ -3,10 +3,11 @@
 
 use std::io::{self, Write};
 
+use super::table::Num;
 use crate::analysis::trajectory::{signal_names, signal_values, Trajectory};
 use crate::model::Model;
 
-/// Writes a trajectory as CSV.
+/// Writes a trajectory as CSV (numbers in their shortest exact form, [`Num`]).
 pub fn write_trajectory_csv(
     model: &Model,
     traj: &Trajectory,
@@ -20,9 +21,9 @@ pub fn write_trajectory_csv(
     let mut row = Vec::new();
     for s in &traj.samples {
         signal_values(s, &mut row);
-        write!(out, "{}", s.t)?;
+        write!(out, "{}", Num(s.t))?;
         for v in &row {
-            write!(out, ",{v}")?;
+            write!(out, ",{}", Num(*v))?;
         }
         writeln!(out)?;
     }

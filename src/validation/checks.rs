@@ -6,8 +6,9 @@
 use serde::{Deserialize, Serialize};
 
 use super::datasets::{compare, CurveMetrics, Dataset, ModelCurve};
+use super::targets::{OneDofTarget, TargetError, Targets};
 use crate::analysis::eigen::C64;
-use crate::analysis::{frequency_response, linearise, Frf, Method};
+use crate::analysis::{frequency_response, linearise, Frf, FrfError, Method};
 use crate::mechanics::System;
 
 /// The outcome of one check on one posture.
@@ -105,16 +106,11 @@ fn one_dof(f: f64, f0: f64, zeta: f64, r: f64) -> C64 {
     C64::new(1.0 - r, 0.0) + num / den * r
 }
 
-/// Natural frequency of the Fairley & Griffin (1989) 1-DoF fit to the mean normalised apparent mass (Hz).
-pub const FAIRLEY_GRIFFIN_F0_HZ: f64 = 5.0;
-/// Damping ratio of that fit.
-pub const FAIRLEY_GRIFFIN_ZETA: f64 = 0.475;
-
 /// The Fairley & Griffin (1989) 1-DoF model's apparent mass normalised by its value at 0.5 Hz, with the
 /// whole mass suspended (m0 = 0): the source gives f0 and ζ but not the share of m0, so this is the
 /// reference *shape* (docs/validation.md; data/biodynamics/curves/README.md).
-pub fn fairley_griffin_normalised_am(f: f64) -> C64 {
-    let (f0, z) = (FAIRLEY_GRIFFIN_F0_HZ, FAIRLEY_GRIFFIN_ZETA);
+pub fn fairley_griffin_normalised_am(target: &OneDofTarget, f: f64) -> C64 {
+    let (f0, z) = (target.f0_hz, target.zeta);
     one_dof(f, f0, z, 1.0) / one_dof(0.5, f0, z, 1.0)
 }
 
@@ -219,6 +215,11 @@ fn nelder_mead(f: impl Fn([f64; 3]) -> f64, x0: [f64; 3], step: [f64; 3]) -> [f6
     s[0].0
 }
 
+/// Why a posture has no linear response on the check grid.
+#[derive(Debug, Clone, thiserror::Error)]
+#[error("no frequency response: {0}")]
+pub struct NoResponse(pub FrfError);
+
 /// A posture's linear response on the check grid, computed once and shared by the checks, the plots and
 /// the dataset comparisons.
 #[derive(Debug, Clone)]
@@ -228,7 +229,7 @@ pub struct PostureResponse {
     /// The grid ([`grid`]).
     pub frequencies_hz: Vec<f64>,
     /// FRFs to every input of the model, or why there are none.
-    pub frf: Result<Frf, String>,
+    pub frf: Result<Frf, NoResponse>,
     /// Static seat-pan load / g (kg), when the posture has a `seat_pan`.
     pub static_seat_pan_kg: Option<f64>,
 }
@@ -250,8 +251,7 @@ pub fn posture_response(sys: &System) -> PostureResponse {
 /// inputs `inputs` (the checks need `seat:z`; batches compute only that).
 pub fn posture_response_on(sys: &System, freqs: &[f64], inputs: &[usize]) -> PostureResponse {
     let lin = linearise(sys);
-    let frf = frequency_response(&sys.model, &lin, freqs, inputs, Method::Auto)
-        .map_err(|e| format!("no frequency response: {e}"));
+    let frf = frequency_response(&sys.model, &lin, freqs, inputs, Method::Auto).map_err(NoResponse);
     let static_seat_pan_kg = sys
         .model
         .find_support("seat_pan")
@@ -269,138 +269,208 @@ pub fn validate_posture(sys: &System) -> Vec<CheckResult> {
     posture_checks(&posture_response(sys))
 }
 
-/// Every single-posture check on a computed response.
+/// What a single-posture check reads: the posture's response under `seat:z` and the targets.
+pub struct CheckInput<'a> {
+    /// Posture name.
+    pub posture: &'a str,
+    /// The check grid (Hz, from 0.5 Hz).
+    pub freqs: &'a [f64],
+    /// The FRFs, which hold input `seat:z`.
+    pub frf: &'a Frf,
+    /// Static seat-pan load / g (kg), when the posture has a `seat_pan`.
+    pub static_seat_pan_kg: Option<f64>,
+    /// The targets (normally [`Targets::shipped`]).
+    pub targets: &'a Targets,
+}
+
+impl CheckInput<'_> {
+    fn seat_z(&self, quantity: &str) -> Option<&[C64]> {
+        self.frf.find("seat:z", quantity)
+    }
+}
+
+/// A single-posture check: its result row from the posture's response, or why its target is unusable.
+pub type PostureCheck = fn(&CheckInput) -> Result<CheckResult, TargetError>;
+
+/// The single-posture checks by target id, in report order. `cross_axis_am_reported` is informational and
+/// has no entry in targets.yaml.
+pub const POSTURE_CHECKS: [(&str, PostureCheck); 5] = [
+    ("am_principal_resonance", am_principal_resonance),
+    ("stht_principal_resonance", stht_principal_resonance),
+    ("static_apparent_mass", static_apparent_mass),
+    ("am_normalised_1dof", am_normalised_1dof),
+    ("cross_axis_am_reported", cross_axis_am_reported),
+];
+
+/// Every single-posture check on a computed response, against the shipped targets.
 pub fn posture_checks(resp: &PostureResponse) -> Vec<CheckResult> {
-    let name = resp.name.clone();
-    let fail_all = |why: String| {
-        [
-            "am_principal_resonance",
-            "stht_principal_resonance",
-            "static_apparent_mass",
-            "am_normalised_1dof",
-            "cross_axis_am_reported",
-        ]
-        .iter()
-        .map(|id| CheckResult {
-            note: why.clone(),
-            ..result(id, &name, "", f64::NAN, "")
-        })
-        .collect::<Vec<_>>()
+    posture_checks_against(resp, Targets::shipped())
+}
+
+/// Every single-posture check on a computed response against `targets`. A check whose target entry is
+/// unusable fails with the reason in its note.
+pub fn posture_checks_against(resp: &PostureResponse, targets: &Targets) -> Vec<CheckResult> {
+    let name = resp.name.as_str();
+    let fail_all = |why: &str| {
+        POSTURE_CHECKS
+            .iter()
+            .map(|(id, _)| CheckResult {
+                note: why.to_string(),
+                ..result(id, name, "", f64::NAN, "")
+            })
+            .collect::<Vec<_>>()
     };
     let frf = match &resp.frf {
         Ok(f) => f,
-        Err(e) => return fail_all(e.clone()),
+        Err(e) => return fail_all(&e.to_string()),
     };
     if !frf.input_names.iter().any(|n| n == "seat:z") {
-        return fail_all("the posture has no input `seat:z`".into());
+        return fail_all("the posture has no input `seat:z`");
     }
-    let freqs = resp.frequencies_hz.clone();
-    let zero = vec![C64::new(f64::NAN, f64::NAN); freqs.len()];
-    let get = |q: &str| frf.find("seat:z", q).map(<[C64]>::to_vec);
-    let am = get("AM_seat_pan_z");
-    let mut out = Vec::new();
+    let input = CheckInput {
+        posture: name,
+        freqs: &resp.frequencies_hz,
+        frf,
+        static_seat_pan_kg: resp.static_seat_pan_kg,
+        targets,
+    };
+    POSTURE_CHECKS
+        .iter()
+        .map(|(id, check)| {
+            check(&input).unwrap_or_else(|e| CheckResult {
+                note: e.to_string(),
+                ..result(id, name, "", f64::NAN, "")
+            })
+        })
+        .collect()
+}
 
-    // Apparent-mass resonance.
-    let mut r = result(
+/// `lo-hi Hz`, as the reports write a band.
+fn band_text(b: [f64; 2]) -> String {
+    format!("{:.1}-{:.1} Hz", b[0], b[1])
+}
+
+/// A resonance check: the peak of `quantity` under seat:z lies in the target's band.
+fn resonance_in_band(
+    c: &CheckInput,
+    id: &str,
+    quantity: &str,
+    described: &str,
+    magnitude: impl Fn(f64) -> String,
+    missing: &str,
+) -> Result<CheckResult, TargetError> {
+    let band = c.targets.band_hz(id)?;
+    let mut r = result(id, c.posture, described, f64::NAN, &band_text(band));
+    match c.seat_z(quantity) {
+        Some(h) => {
+            let (f, m, note) = peak(c.freqs, h);
+            r.measured = f;
+            r.passed = (band[0]..=band[1]).contains(&f);
+            r.note = format!("{} {note}", magnitude(m)).trim().to_string();
+        }
+        None => r.note = missing.into(),
+    }
+    Ok(r)
+}
+
+const NO_SEAT_PAN: &str = "the posture has no `seat_pan` support";
+
+fn am_principal_resonance(c: &CheckInput) -> Result<CheckResult, TargetError> {
+    resonance_in_band(
+        c,
         "am_principal_resonance",
-        &name,
+        "AM_seat_pan_z",
         "frequency of the |AM_seat_pan_z| peak (Hz)",
-        f64::NAN,
-        "4.0-6.0 Hz",
-    );
-    match &am {
-        Some(h) => {
-            let (f, m, note) = peak(&freqs, h);
-            r.measured = f;
-            r.passed = (4.0..=6.0).contains(&f);
-            r.note = format!("peak |AM| {m:.2} kg {note}").trim().to_string();
-        }
-        None => r.note = "the posture has no `seat_pan` support".into(),
-    }
-    out.push(r);
+        |m| format!("peak |AM| {m:.2} kg"),
+        NO_SEAT_PAN,
+    )
+}
 
-    // Seat-to-head transmissibility.
-    let mut r = result(
+fn stht_principal_resonance(c: &CheckInput) -> Result<CheckResult, TargetError> {
+    resonance_in_band(
+        c,
         "stht_principal_resonance",
-        &name,
+        "T_head_z",
         "frequency of the |T_head_z| peak (Hz)",
-        f64::NAN,
-        "4.0-6.0 Hz",
-    );
-    match get("T_head_z") {
-        Some(h) => {
-            let (f, m, note) = peak(&freqs, &h);
-            r.measured = f;
-            r.passed = (4.0..=6.0).contains(&f);
-            r.note = format!("peak |T| {m:.3} {note}").trim().to_string();
-        }
-        None => r.note = "the posture has no `head` sensor".into(),
-    }
-    out.push(r);
+        |m| format!("peak |T| {m:.3}"),
+        "the posture has no `head` sensor",
+    )
+}
 
-    // Static apparent mass.
+fn static_apparent_mass(c: &CheckInput) -> Result<CheckResult, TargetError> {
+    let id = "static_apparent_mass";
+    let tol = c.targets.relative_tolerance(id)?;
+    let pct = 100.0 * tol;
     let mut r = result(
-        "static_apparent_mass",
-        &name,
+        id,
+        c.posture,
         "|AM_seat_pan_z(0.5 Hz)| (kg)",
         f64::NAN,
-        "seat-pan static load / g, within 10 % (tolerance ours)",
+        &format!("seat-pan static load / g, within {pct:.0} % (tolerance ours)"),
     );
-    match (&am, resp.static_seat_pan_kg) {
+    match (c.seat_z("AM_seat_pan_z"), c.static_seat_pan_kg) {
         (Some(h), Some(static_kg)) => {
             r.measured = h[0].norm();
-            r.target = format!("{static_kg:.3} kg = seat-pan load / g, ±10 % (ours)");
+            r.target = format!("{static_kg:.3} kg = seat-pan load / g, ±{pct:.0} % (ours)");
             let rel = (r.measured - static_kg) / static_kg;
-            r.passed = rel.abs() <= 0.10;
+            r.passed = rel.abs() <= tol;
             r.note = format!(
                 "static seat-pan load / g = {static_kg:.3} kg; difference {:+.1} %",
                 100.0 * rel
             );
         }
-        _ => r.note = "the posture has no `seat_pan` support".into(),
+        _ => r.note = NO_SEAT_PAN.into(),
     }
-    out.push(r);
+    Ok(r)
+}
 
-    // Normalised apparent mass against the 1-DoF model of Fairley & Griffin.
+fn am_normalised_1dof(c: &CheckInput) -> Result<CheckResult, TargetError> {
+    let t = c.targets.one_dof()?;
     let mut r = result(
         "am_normalised_1dof",
-        &name,
+        c.posture,
         "natural frequency f0 of the 1-DoF fit to the normalised AM (Hz)",
         f64::NAN,
-        "f0 5.0 ± 1.0 Hz, zeta 0.475 ± 0.15, fit rms ≤ 0.1 (ours)",
+        &format!(
+            "f0 {:?} ± {:?} Hz, zeta {:?} ± {:?}, fit rms ≤ {:?} (ours)",
+            t.f0_hz, t.f0_tolerance_hz, t.zeta, t.zeta_tolerance, t.max_fit_rms
+        ),
     );
-    if let Some(h) = &am {
-        let n: Vec<C64> = h.iter().map(|z| z / h[0]).collect();
-        let fit = fit_1dof(&freqs, &n);
-        r.measured = fit.f0_hz;
-        // f0 and zeta of a 1-DoF model mean something only when it describes the curve: the r.m.s. of
-        // the complex residual of the normalised AM must stay below 0.1 (10 % of the static value).
-        let rms = (fit.residual / freqs.len() as f64).sqrt();
-        r.passed = (fit.f0_hz - 5.0).abs() <= 1.0 && (fit.zeta - 0.475).abs() <= 0.15 && rms <= 0.1;
-        r.note = format!(
-            "zeta = {:.4}; m1/(m0+m1) = {:.3}; fit rms residual {rms:.3} (sum |e|^2 = {:.3e})",
-            fit.zeta, fit.suspended_share, fit.residual
-        );
-    } else {
-        r.note = "the posture has no `seat_pan` support".into();
-    }
-    out.push(r);
+    let Some(h) = c.seat_z("AM_seat_pan_z") else {
+        r.note = NO_SEAT_PAN.into();
+        return Ok(r);
+    };
+    let n: Vec<C64> = h.iter().map(|z| z / h[0]).collect();
+    let fit = fit_1dof(c.freqs, &n);
+    r.measured = fit.f0_hz;
+    // f0 and zeta of a 1-DoF model mean something only when it describes the curve: the r.m.s. of the
+    // complex residual of the normalised AM must stay below the target's limit (10 % of the static value).
+    let rms = (fit.residual / c.freqs.len() as f64).sqrt();
+    r.passed = (fit.f0_hz - t.f0_hz).abs() <= t.f0_tolerance_hz
+        && (fit.zeta - t.zeta).abs() <= t.zeta_tolerance
+        && rms <= t.max_fit_rms;
+    r.note = format!(
+        "zeta = {:.4}; m1/(m0+m1) = {:.3}; fit rms residual {rms:.3} (sum |e|^2 = {:.3e})",
+        fit.zeta, fit.suspended_share, fit.residual
+    );
+    Ok(r)
+}
 
-    // Cross-axis apparent mass (informational).
+fn cross_axis_am_reported(c: &CheckInput) -> Result<CheckResult, TargetError> {
     let mut r = result(
         "cross_axis_am_reported",
-        &name,
+        c.posture,
         "peak |AM_seat_pan_x| under seat:z (kg)",
         f64::NAN,
         "reported (informational)",
     );
-    let hx = get("AM_seat_pan_x").unwrap_or(zero);
-    let (f, m, _) = peak(&freqs, &hx);
+    let nan = vec![C64::new(f64::NAN, f64::NAN); c.freqs.len()];
+    let hx = c.seat_z("AM_seat_pan_x").unwrap_or(&nan);
+    let (f, m, _) = peak(c.freqs, hx);
     r.measured = m;
     r.passed = m.is_finite();
     r.note = format!("at {f:.2} Hz");
-    out.push(r);
-    out
+    Ok(r)
 }
 
 /// Every check on every posture: the single-posture checks, then the comparisons across postures
@@ -417,46 +487,52 @@ pub fn validate_postures(systems: &[&System]) -> Vec<CheckResult> {
 /// when the postures they need are missing). Magnitude softening needs a time simulation: see
 /// [`super::softening::softening_check`].
 pub fn cross_posture_checks(single: &[CheckResult]) -> Vec<CheckResult> {
+    CROSS_POSTURE_CHECKS
+        .iter()
+        .map(|id| higher_resonance(single, id, Targets::shipped()))
+        .collect()
+}
+
+/// The comparisons across postures, by target id: the AM resonance of the entry's `higher` posture
+/// exceeds that of its `lower` one.
+pub const CROSS_POSTURE_CHECKS: [&str; 2] = ["backrest_raises_resonance", "erect_raises_resonance"];
+
+fn higher_resonance(single: &[CheckResult], id: &str, targets: &Targets) -> CheckResult {
+    let pair = match targets.postures(id) {
+        Ok(p) => p,
+        Err(e) => {
+            return CheckResult {
+                note: e.to_string(),
+                ..result(id, "*", "", f64::NAN, "")
+            }
+        }
+    };
+    let (higher, lower) = (pair.higher.as_str(), pair.lower.as_str());
     let am_peak = |posture: &str| {
         single
             .iter()
             .find(|r| r.id == "am_principal_resonance" && r.posture == posture)
             .map(|r| r.measured)
     };
-    let mut extra = Vec::new();
-    for (id, higher, lower) in [
-        (
-            "backrest_raises_resonance",
-            "normal-backrest-vertical",
-            "normal-no-backrest",
-        ),
-        (
-            "erect_raises_resonance",
-            "erect-no-backrest",
-            "normal-no-backrest",
-        ),
-    ] {
-        let mut r = result(
-            id,
-            "*",
-            &format!("AM resonance of {higher} minus that of {lower} (Hz)"),
-            f64::NAN,
-            "> 0 Hz",
-        );
-        match (am_peak(higher), am_peak(lower)) {
-            (Some(a), Some(b)) => {
-                r.measured = a - b;
-                r.passed = a > b;
-                r.note = format!("{higher}: {a:.2} Hz, {lower}: {b:.2} Hz");
-            }
-            _ => {
-                r.applicable = false;
-                r.note = format!("not applicable (needs postures {higher} and {lower})");
-            }
+    let mut r = result(
+        id,
+        "*",
+        &format!("AM resonance of {higher} minus that of {lower} (Hz)"),
+        f64::NAN,
+        "> 0 Hz",
+    );
+    match (am_peak(higher), am_peak(lower)) {
+        (Some(a), Some(b)) => {
+            r.measured = a - b;
+            r.passed = a > b;
+            r.note = format!("{higher}: {a:.2} Hz, {lower}: {b:.2} Hz");
         }
-        extra.push(r);
+        _ => {
+            r.applicable = false;
+            r.note = format!("not applicable (needs postures {higher} and {lower})");
+        }
     }
-    extra
+    r
 }
 
 /// One dataset compared with its posture's model: the result row, and the metrics and model curve when
@@ -531,12 +607,13 @@ pub fn dataset_checks(responses: &[PostureResponse], datasets: &[Dataset]) -> Ve
                 out.check = r;
                 return out;
             };
-            let model = resp
-                .frf
-                .as_ref()
-                .map_err(Clone::clone)
-                .and_then(|frf| ModelCurve::for_dataset(frf, d));
-            match model.and_then(|m| compare(d, &m).map(|x| (m, x)).map_err(|e| e.to_string())) {
+            let compared = match &resp.frf {
+                Ok(frf) => ModelCurve::for_dataset(frf, d)
+                    .and_then(|m| compare(d, &m).map(|x| (m, x)))
+                    .map_err(|e| e.to_string()),
+                Err(e) => Err(e.to_string()),
+            };
+            match compared {
                 Ok((m, x)) => {
                     r.measured = x.rms_error;
                     r.passed = if d.acceptance.is_empty() {

@@ -2,13 +2,12 @@
 //! mass and seat-to-head transmissibility peaks, the 1-DoF fit of the normalised apparent mass, the first
 //! modes, static support loads and, for an input spectrum, a SEAT value — plus the curves to plot.
 
-use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
 use crate::analysis::eigen::C64;
-use crate::analysis::{frequency_response, linearise, modes, Method};
-use crate::validation::fit::{features_of, Features};
-use crate::exposure::seat::seat_from_frf;
+use crate::analysis::{frequency_response, linearise, modes, FrfError, Method};
+use crate::validation::features::{features_of, FeatureError, Features};
+use crate::exposure::seat::{seat_from_frf, SeatError};
 use crate::exposure::weighting::Weighting;
 use crate::validation::checks::grid;
 use crate::mechanics::System;
@@ -134,16 +133,52 @@ pub struct Curves {
     pub stht: Vec<f64>,
 }
 
+/// Why a posture cannot be compared.
+#[derive(Debug, Clone, thiserror::Error)]
+pub enum ComparisonError {
+    /// The posture is not excited vertically at the seat.
+    #[error("the posture has no input `seat:z` (the comparison is for vertical seat vibration)")]
+    NoSeatInput,
+    /// The FRF cannot be computed.
+    #[error("no frequency response: {0}")]
+    NoResponse(#[from] FrfError),
+    /// The features cannot be computed.
+    #[error(transparent)]
+    Features(#[from] FeatureError),
+    /// The mass matrix is singular.
+    #[error("no modes (singular mass matrix)")]
+    NoModes,
+    /// The FRF at the spectrum's frequencies cannot be computed.
+    #[error("{}: {source}", path.display())]
+    SpectrumResponse {
+        /// The spectrum file.
+        path: PathBuf,
+        /// Why.
+        source: FrfError,
+    },
+    /// The seat response quantity is not in the FRF.
+    #[error("the posture has no quantity `{0}` under seat:z (use a T_<sensor>_z)")]
+    NoSeatResponse(String),
+    /// SEAT cannot be computed from the spectrum.
+    #[error("{}: {source}", path.display())]
+    Seat {
+        /// The spectrum file.
+        path: PathBuf,
+        /// Why.
+        source: SeatError,
+    },
+}
+
 /// The row and curves of one posture.
-pub fn compare_posture(sys: &System, options: &CompareOptions) -> Result<(Row, Curves), String> {
+pub fn compare_posture(
+    sys: &System,
+    options: &CompareOptions,
+) -> Result<(Row, Curves), ComparisonError> {
     let m = &sys.model;
-    let input = m.find_input("seat:z").ok_or(
-        "the posture has no input `seat:z` (the comparison is for vertical seat vibration)",
-    )?;
+    let input = m.find_input("seat:z").ok_or(ComparisonError::NoSeatInput)?;
     let lin = linearise(sys);
     let freqs = grid();
-    let frf = frequency_response(m, &lin, &freqs, &[input], Method::Auto)
-        .map_err(|e| format!("no frequency response: {e}"))?;
+    let frf = frequency_response(m, &lin, &freqs, &[input], Method::Auto)?;
     let features = features_of(m, &lin, &frf, true)?;
     let mags = |q: &str| {
         frf.find("seat:z", q)
@@ -151,7 +186,7 @@ pub fn compare_posture(sys: &System, options: &CompareOptions) -> Result<(Row, C
             .unwrap_or_default()
     };
     let modes = modes(&lin)
-        .ok_or("no modes (singular mass matrix)")?
+        .ok_or(ComparisonError::NoModes)?
         .iter()
         .take(MODES)
         .map(|m| (m.undamped_frequency_hz, m.damping_ratio))
@@ -174,21 +209,27 @@ pub fn compare_posture(sys: &System, options: &CompareOptions) -> Result<(Row, C
             let (mag, label) = match response {
                 None => (vec![1.0; f.len()], "rigid seat pan (|H| = 1)".to_string()),
                 Some(q) => {
-                    let h = frequency_response(m, &lin, f, &[input], Method::Auto)
-                        .map_err(|e| format!("{}: {e}", sp.path.display()))?;
-                    let h: &[C64] = h.find("seat:z", &q).ok_or_else(|| {
-                        format!(
-                            "the posture has no quantity `{q}` under seat:z (use a T_<sensor>_z)"
-                        )
-                    })?;
+                    let h = frequency_response(m, &lin, f, &[input], Method::Auto).map_err(
+                        |source| ComparisonError::SpectrumResponse {
+                            path: sp.path.clone(),
+                            source,
+                        },
+                    )?;
+                    let h: &[C64] = h
+                        .find("seat:z", &q)
+                        .ok_or(ComparisonError::NoSeatResponse(q.clone()))?;
                     (
                         h.iter().map(|z| z.norm()).collect(),
                         format!("{q} under seat:z"),
                     )
                 }
             };
-            let v = seat_from_frf(f, &mag, f, &sp.psd, Weighting::Wk)
-                .map_err(|e| format!("{}: {e}", sp.path.display()))?;
+            let v = seat_from_frf(f, &mag, f, &sp.psd, Weighting::Wk).map_err(|source| {
+                ComparisonError::Seat {
+                    path: sp.path.clone(),
+                    source,
+                }
+            })?;
             Some((v, label))
         }
     };
@@ -211,98 +252,3 @@ pub fn compare_posture(sys: &System, options: &CompareOptions) -> Result<(Row, C
     Ok((row, curves))
 }
 
-/// The CSV header (units in the names).
-pub fn header() -> String {
-    let mut h: Vec<String> = [
-        "posture",
-        "file",
-        "dofs",
-        "mass_kg",
-        "am_peak_hz",
-        "am_peak_kg",
-        "am_peak_normalised",
-        "am_1dof_f0_hz",
-        "am_1dof_zeta",
-        "stht_peak_hz",
-        "stht_peak",
-    ]
-    .map(String::from)
-    .to_vec();
-    for i in 1..=MODES {
-        h.push(format!("mode{i}_hz"));
-        h.push(format!("mode{i}_damping_ratio"));
-    }
-    for s in LOAD_SUPPORTS {
-        h.push(format!("load_{s}_x_n"));
-        h.push(format!("load_{s}_z_n"));
-    }
-    h.push("seat_wk".into());
-    h.push("seat_response".into());
-    h.join(",")
-}
-
-fn field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
-}
-
-/// A number cell with 7 significant digits (the models' inputs carry fewer); empty when not defined
-/// (NaN), so a spreadsheet sees a blank, not text.
-fn num(v: f64) -> String {
-    if !v.is_finite() {
-        return String::new();
-    }
-    if v == 0.0 {
-        return "0".into();
-    }
-    let decimals = (6 - v.abs().log10().floor() as i32).clamp(0, 20) as usize;
-    format!("{v:.decimals$}")
-}
-
-/// One CSV line for `r`.
-pub fn csv_row(r: &Row) -> String {
-    let f = &r.features;
-    let mut c = vec![
-        field(&r.name),
-        field(&r.file.display().to_string()),
-        r.dofs.to_string(),
-        num(r.mass_kg),
-        num(f.am_peak_hz),
-        num(f.am_peak_kg),
-        num(f.am_peak_kg / f.am_low_kg),
-        num(f.f0_hz),
-        num(f.zeta),
-        num(f.stht_peak_hz),
-        num(f.stht_peak),
-    ];
-    for i in 0..MODES {
-        let (hz, z) = r.modes.get(i).copied().unwrap_or((f64::NAN, f64::NAN));
-        c.push(num(hz));
-        c.push(num(z));
-    }
-    for l in &r.loads {
-        let [x, z] = l.unwrap_or([f64::NAN; 2]);
-        c.push(num(x));
-        c.push(num(z));
-    }
-    match &r.seat {
-        Some((v, what)) => {
-            c.push(num(*v));
-            c.push(field(what));
-        }
-        None => c.extend([String::new(), String::new()]),
-    }
-    c.join(",")
-}
-
-/// Writes the table: the header, then one line per row.
-pub fn write_csv(w: &mut dyn Write, rows: &[Row]) -> io::Result<()> {
-    writeln!(w, "{}", header())?;
-    for r in rows {
-        writeln!(w, "{}", csv_row(r))?;
-    }
-    Ok(())
-}

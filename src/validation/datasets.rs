@@ -550,23 +550,23 @@ pub struct ModelCurve {
 impl ModelCurve {
     /// The model's response for `dataset`'s input and quantity, normalised as the dataset is. The FRF grid
     /// should be fine (the validation grid is 0.01 Hz): between grid points the response is interpolated.
-    pub fn for_dataset(frf: &Frf, dataset: &Dataset) -> Result<ModelCurve, String> {
+    pub fn for_dataset(frf: &Frf, dataset: &Dataset) -> Result<ModelCurve, CompareError> {
         let h = frf.find(&dataset.input, &dataset.quantity).ok_or_else(|| {
             // The quantities of the same kind (T_, AM_, DPMI_): the likely intended ones.
-            let kind = dataset.quantity.split('_').next().unwrap_or("");
-            let qs: Vec<&str> = frf
+            let kind = dataset.quantity.split('_').next().unwrap_or("").to_string();
+            let similar: Vec<&str> = frf
                 .quantities
                 .iter()
                 .map(|q| q.name.as_str())
-                .filter(|n| n.split('_').next() == Some(kind))
+                .filter(|n| n.split('_').next() == Some(kind.as_str()))
                 .collect();
-            format!(
-                "the model has no `{}` for input `{}` (its inputs: {}; its {kind}_ quantities: {})",
-                dataset.quantity,
-                dataset.input,
-                frf.input_names.join(", "),
-                qs.join(", ")
-            )
+            CompareError::MissingQuantity {
+                quantity: dataset.quantity.clone(),
+                input: dataset.input.clone(),
+                inputs: frf.input_names.join(", "),
+                similar: similar.join(", "),
+                kind,
+            }
         })?;
         let curve = ModelCurve {
             frequencies_hz: frf.frequencies_hz.clone(),
@@ -575,9 +575,9 @@ impl ModelCurve {
         if !dataset.normalised {
             return Ok(curve);
         }
-        let n = curve.at(NORMALISATION_HZ).ok_or_else(|| {
-            format!("the model's frequency grid does not reach {NORMALISATION_HZ} Hz, where the AM is normalised")
-        })?;
+        let n = curve
+            .at(NORMALISATION_HZ)
+            .ok_or(CompareError::NoNormalisationPoint)?;
         Ok(ModelCurve {
             values: curve.values.iter().map(|v| v / n).collect(),
             ..curve
@@ -636,6 +636,23 @@ pub struct CurveMetrics {
 /// Why a dataset cannot be compared with a model curve.
 #[derive(Debug, Clone, thiserror::Error)]
 pub enum CompareError {
+    /// The model's FRF lacks the dataset's quantity or input.
+    #[error("the model has no `{quantity}` for input `{input}` (its inputs: {inputs}; its {kind}_ quantities: {similar})")]
+    MissingQuantity {
+        /// The dataset's quantity.
+        quantity: String,
+        /// The dataset's input.
+        input: String,
+        /// The model's inputs, comma-separated.
+        inputs: String,
+        /// The quantity's kind (`T`, `AM`, `DPMI`).
+        kind: String,
+        /// The model's quantities of that kind, comma-separated.
+        similar: String,
+    },
+    /// The model's grid does not reach the normalisation frequency.
+    #[error("the model's frequency grid does not reach {NORMALISATION_HZ} Hz, where the AM is normalised")]
+    NoNormalisationPoint,
     /// Too few data points fall inside the model's frequency range.
     #[error("only {inside} of {total} data points lie inside the model's {from}-{to} Hz range; at least {MIN_POINTS} are needed")]
     TooFewPoints {

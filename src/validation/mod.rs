@@ -11,7 +11,9 @@
 pub mod checks;
 pub mod compare;
 pub mod datasets;
+pub mod features;
 pub mod fit;
 pub mod peak;
 pub mod sensitivity;
 pub mod softening;
+pub mod targets;

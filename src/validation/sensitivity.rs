@@ -26,24 +26,31 @@ pub struct Vary {
     pub pct: f64,
 }
 
+/// A `--vary` or `--shard` text that does not parse: what is wrong and how to write it.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct ArgumentError(pub String);
+
 impl std::str::FromStr for Vary {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
+    type Err = ArgumentError;
+    fn from_str(s: &str) -> Result<Self, ArgumentError> {
         let hint =
             "write PATH=±PCT, e.g. `joints.lumbar.stiffness=±20` or `couplings.*.damping=±30`";
+        let bad = |what: String| ArgumentError(format!("`{s}`: {what}"));
         let (path, pct) = s
             .split_once('=')
-            .ok_or_else(|| format!("`{s}`: no `=`; {hint}"))?;
+            .ok_or_else(|| bad(format!("no `=`; {hint}")))?;
         let pct = pct
             .trim()
             .trim_start_matches(['±', '+'])
             .trim_end_matches('%');
         let pct: f64 = pct
             .parse()
-            .map_err(|_| format!("`{s}`: `{pct}` is not a percentage; {hint}"))?;
+            .map_err(|_| bad(format!("`{pct}` is not a percentage; {hint}")))?;
         if !(pct > 0.0 && pct < 100.0) {
-            return Err(format!(
-                "`{s}`: the perturbation must be between 0 and 100 % (a factor 1 ± pct/100 stays positive)"
+            return Err(bad(
+                "the perturbation must be between 0 and 100 % (a factor 1 ± pct/100 stays positive)"
+                    .into(),
             ));
         }
         Ok(Vary {
@@ -63,10 +70,13 @@ pub struct Shard {
 }
 
 impl std::str::FromStr for Shard {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        let bad =
-            || format!("`{s}`: write K/N with 1 ≤ K ≤ N, e.g. `--shard 3/16` (array job 3 of 16)");
+    type Err = ArgumentError;
+    fn from_str(s: &str) -> Result<Self, ArgumentError> {
+        let bad = || {
+            ArgumentError(format!(
+                "`{s}`: write K/N with 1 ≤ K ≤ N, e.g. `--shard 3/16` (array job 3 of 16)"
+            ))
+        };
         let (k, n) = s.split_once('/').ok_or_else(bad)?;
         let (k, n): (usize, usize) = (
             k.trim().parse().map_err(|_| bad())?,

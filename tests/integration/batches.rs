@@ -33,7 +33,7 @@ fn requests_parse_or_say_what_to_write() {
     assert_eq!((v.path.as_str(), v.pct), ("joints.lumbar.stiffness", 20.0));
     assert_eq!("couplings.*.damping=30%".parse::<Vary>().unwrap().pct, 30.0);
     for bad in ["joints.lumbar.stiffness", "x=±abc", "x=±150", "x=0"] {
-        let e = bad.parse::<Vary>().unwrap_err();
+        let e = bad.parse::<Vary>().unwrap_err().to_string();
         assert!(
             e.contains("PATH=±PCT") || e.contains("between 0 and 100"),
             "{bad}: {e}"

@@ -4,7 +4,8 @@
 use std::path::{Path, PathBuf};
 
 use seatdyn::analysis::{frequency_response, linearise, modes, Method};
-use seatdyn::validation::compare::{compare_posture, csv_row, header, CompareOptions, Spectrum};
+use seatdyn::output::compare_csv::{csv_row, header};
+use seatdyn::validation::compare::{compare_posture, CompareOptions, Spectrum};
 use seatdyn::exposure::weighting::Weighting;
 use seatdyn::validation::checks::grid;
 use seatdyn::mechanics::System;

@@ -4,9 +4,9 @@
 
 use std::path::{Path, PathBuf};
 
-use seatdyn::validation::fit::{
-    features, fit, fit_grid, parse_param, write_fitted, FitError, FitOptions, FitProblem, Target,
-};
+use seatdyn::output::fitted_posture::{write_fitted, FittedPostureError};
+use seatdyn::validation::features::features;
+use seatdyn::validation::fit::{fit, fit_grid, parse_param, FitOptions, FitProblem, Target};
 use seatdyn::mechanics::System;
 use seatdyn::model::parameters::{list, Parameter};
 use seatdyn::model::Model;
@@ -135,7 +135,7 @@ fn an_output_that_is_the_input_is_refused() {
     // The same file, spelled differently.
     let same = dir.path().join("models/../postures/example-upright.yaml");
     let e = write_fitted(&problem, &report, "test", &same).unwrap_err();
-    assert!(matches!(e, FitError::Usage { .. }), "{e}");
+    assert!(matches!(e, FittedPostureError::IsInput(_)), "{e}");
     assert!(
         e.to_string()
             .contains("hint: write the fitted posture to a new file"),

@@ -1,0 +1,295 @@
+//! The validation report (`seatdyn validate --report DIR`): `results.csv/json` (one row per check),
+//! `curves.csv/json` (one row per curve dataset, with its metrics), `index.md` (the tables, with the
+//! SVG plots of `plots/`). Every file is written atomically.
+
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+
+use super::atomic::write_atomic;
+use super::plots::{curve_figure, posture_figures, write_svg, Figure};
+use super::table::csv_field;
+use crate::validation::checks::{all_passed, status, CheckResult, CurveComparison, PostureResponse};
+use crate::validation::datasets::CurveMetrics;
+
+/// A report file that cannot be written.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot write {}: {source}", path.display())]
+pub struct ReportError {
+    /// The file (or folder).
+    pub path: PathBuf,
+    /// Why.
+    pub source: io::Error,
+}
+
+/// One row of `curves.csv` / `curves.json`.
+#[derive(serde::Serialize)]
+struct CurveRow<'a> {
+    id: &'a str,
+    posture: &'a str,
+    quantity: &'a str,
+    input: &'a str,
+    normalised: bool,
+    magnitude_ms2_rms: Option<f64>,
+    source: &'a str,
+    file: String,
+    status: &'static str,
+    note: &'a str,
+    plot: Option<String>,
+    metrics: Option<&'a CurveMetrics>,
+}
+
+/// Writes the whole report into `dir` (created with `plots/` when missing).
+pub fn write_report(
+    dir: &Path,
+    results: &[CheckResult],
+    responses: &[PostureResponse],
+    curves: &[CurveComparison],
+) -> Result<(), ReportError> {
+    let plots = dir.join("plots");
+    std::fs::create_dir_all(&plots).map_err(|source| ReportError {
+        path: plots.clone(),
+        source,
+    })?;
+    let mut posture_plots: Vec<(String, Vec<String>)> = Vec::new();
+    for r in responses {
+        let files = posture_figures(r)
+            .iter()
+            .map(|(stem, fig)| plot(dir, stem, fig))
+            .collect::<Result<Vec<_>, _>>()?;
+        posture_plots.push((r.name.clone(), files));
+    }
+    let mut rows = Vec::new();
+    for c in curves {
+        let file = match curve_figure(c) {
+            Some(fig) => Some(plot(dir, &format!("curve-{}", c.dataset.stem()), &fig)?),
+            None => None,
+        };
+        rows.push(curve_row(c, file));
+    }
+    let file = |name: &str, f: &dyn Fn(&mut dyn Write) -> io::Result<()>| {
+        let path = dir.join(name);
+        write_atomic(&path, f).map_err(|source| ReportError { path, source })
+    };
+    file("results.csv", &|w| write_results_csv(w, results))?;
+    file("results.json", &|w| json(w, &results))?;
+    file("curves.csv", &|w| write_curves_csv(w, &rows))?;
+    file("curves.json", &|w| json(w, &rows))?;
+    file("index.md", &|w| {
+        write_index(w, results, &rows, &posture_plots)
+    })
+}
+
+/// Writes `fig` as `plots/<stem>.svg` under `dir`; returns the path relative to `dir`.
+fn plot(dir: &Path, stem: &str, fig: &Figure) -> Result<String, ReportError> {
+    let rel = format!("plots/{}.svg", file_safe(stem));
+    let path = dir.join(&rel);
+    write_svg(&path, fig).map_err(|source| ReportError { path, source })?;
+    Ok(rel)
+}
+
+/// `name` with every character other than letters, digits, `.`, `-`, `_` replaced, for file names.
+fn file_safe(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || "._-".contains(c) {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+fn curve_row(c: &CurveComparison, plot: Option<String>) -> CurveRow<'_> {
+    CurveRow {
+        id: &c.check.id,
+        posture: &c.dataset.posture,
+        quantity: &c.dataset.quantity,
+        input: &c.dataset.input,
+        normalised: c.dataset.normalised,
+        magnitude_ms2_rms: c.dataset.magnitude_ms2_rms,
+        source: &c.dataset.source,
+        file: c.dataset.path.display().to_string(),
+        status: status(&c.check),
+        note: &c.check.note,
+        plot,
+        metrics: c.metrics.as_ref(),
+    }
+}
+
+fn json(w: &mut dyn Write, value: &impl serde::Serialize) -> io::Result<()> {
+    serde_json::to_writer_pretty(&mut *w, value)?;
+    writeln!(w)
+}
+
+fn write_results_csv(w: &mut dyn Write, results: &[CheckResult]) -> io::Result<()> {
+    writeln!(
+        w,
+        "id,posture,quantity,measured,target,applicable,passed,note"
+    )?;
+    for r in results {
+        writeln!(
+            w,
+            "{},{},{},{},{},{},{},{}",
+            csv_field(&r.id),
+            csv_field(&r.posture),
+            csv_field(&r.quantity),
+            r.measured,
+            csv_field(&r.target),
+            r.applicable,
+            r.passed,
+            csv_field(&r.note)
+        )?;
+    }
+    Ok(())
+}
+
+fn write_curves_csv(w: &mut dyn Write, rows: &[CurveRow]) -> io::Result<()> {
+    writeln!(
+        w,
+        "id,posture,quantity,input,normalised,magnitude_ms2_rms,status,points,excluded,rms_error,\
+         relative_rms_error,goodness_of_fit,data_peak_hz,data_peak_magnitude,model_peak_hz,\
+         model_peak_magnitude,peak_frequency_error_hz,peak_magnitude_error,phase_rms_error_deg,source,file"
+    )?;
+    let opt = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_default();
+    for r in rows {
+        write!(
+            w,
+            "{},{},{},{},{},{},{},",
+            csv_field(r.id),
+            csv_field(r.posture),
+            r.quantity,
+            r.input,
+            r.normalised,
+            opt(r.magnitude_ms2_rms),
+            r.status
+        )?;
+        match r.metrics {
+            Some(m) => write!(
+                w,
+                "{},{},{},{},{},{},{},{},{},{},{},{}",
+                m.points,
+                m.excluded,
+                m.rms_error,
+                m.relative_rms_error,
+                m.goodness_of_fit,
+                m.data_peak_hz,
+                m.data_peak_magnitude,
+                m.model_peak_hz,
+                m.model_peak_magnitude,
+                m.peak_frequency_error_hz,
+                m.peak_magnitude_error,
+                opt(m.phase_rms_error_deg)
+            )?,
+            None => write!(w, ",,,,,,,,,,,")?,
+        }
+        writeln!(w, ",{},{}", csv_field(r.source), csv_field(&r.file))?;
+    }
+    Ok(())
+}
+
+/// A markdown table cell.
+fn cell(s: &str) -> String {
+    s.replace('|', "\\|")
+}
+
+fn write_index(
+    w: &mut dyn Write,
+    results: &[CheckResult],
+    rows: &[CurveRow],
+    posture_plots: &[(String, Vec<String>)],
+) -> io::Result<()> {
+    writeln!(w, "# seatdyn validate\n")?;
+    writeln!(
+        w,
+        "Every applicable check passed: **{}**. Details: [results.csv](results.csv), \
+         [results.json](results.json), [curves.csv](curves.csv), [curves.json](curves.json); the \
+         checks, dataset formats and metrics are described in docs/validation.md.\n",
+        if all_passed(results) { "yes" } else { "no" }
+    )?;
+    write_check_table(w, results)?;
+    if !rows.is_empty() {
+        write_curve_table(w, rows)?;
+    }
+    writeln!(w, "\n## Model plots\n")?;
+    for (name, files) in posture_plots {
+        writeln!(w, "### {name}\n")?;
+        if files.is_empty() {
+            writeln!(
+                w,
+                "(no seat_pan apparent mass or head transmissibility to plot)\n"
+            )?;
+        }
+        for f in files {
+            writeln!(w, "![{f}]({f})\n")?;
+        }
+    }
+    Ok(())
+}
+
+fn write_check_table(w: &mut dyn Write, results: &[CheckResult]) -> io::Result<()> {
+    writeln!(w, "## Checks\n")?;
+    writeln!(
+        w,
+        "| check | posture | quantity | measured | target | status | note |"
+    )?;
+    writeln!(w, "|---|---|---|---|---|---|---|")?;
+    for r in results {
+        writeln!(
+            w,
+            "| {} | {} | {} | {:.4} | {} | {} | {} |",
+            r.id,
+            r.posture,
+            cell(&r.quantity),
+            r.measured,
+            cell(&r.target),
+            status(r),
+            cell(&r.note)
+        )?;
+    }
+    Ok(())
+}
+
+fn write_curve_table(w: &mut dyn Write, rows: &[CurveRow]) -> io::Result<()> {
+    writeln!(w, "\n## Curve datasets\n")?;
+    writeln!(
+        w,
+        "Errors are model minus data. R2: coefficient of determination of the magnitude.\n"
+    )?;
+    writeln!(
+        w,
+        "| dataset | posture | quantity | status | rms error | R2 | peak f error (Hz) | peak magnitude error | source |"
+    )?;
+    writeln!(w, "|---|---|---|---|---|---|---|---|---|")?;
+    for r in rows {
+        let (rms, r2, pf, pm) = r.metrics.map_or_else(
+            || ("-".into(), "-".into(), "-".into(), "-".into()),
+            |m| {
+                (
+                    format!("{:.4}", m.rms_error),
+                    format!("{:.3}", m.goodness_of_fit),
+                    format!("{:+.2}", m.peak_frequency_error_hz),
+                    format!("{:+.3}", m.peak_magnitude_error),
+                )
+            },
+        );
+        let name = match &r.plot {
+            Some(p) => format!("[{}]({p})", r.id),
+            None => r.id.to_string(),
+        };
+        writeln!(
+            w,
+            "| {name} | {} | {} | {} | {rms} | {r2} | {pf} | {pm} | {} |",
+            r.posture,
+            r.quantity,
+            r.status,
+            cell(r.source)
+        )?;
+    }
+    for r in rows {
+        if let Some(p) = &r.plot {
+            writeln!(w, "\n### {}\n\n![{}]({p})", r.id, r.id)?;
+        }
+    }
+    Ok(())
+}
