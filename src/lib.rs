@@ -5,7 +5,7 @@
 //! ISO 2631-1) and validation ([`validation`], against published data) → outputs ([`output`]). The
 //! command-line tool (`src/main.rs`, `src/cli/`) is a thin shell over this library.
 //!
-//! Conventions (see `docs/conventions.md`): SI units inside, ISO 2631-1 basicentric axes (x forward, y left,
+//! Conventions (`docs/conventions.md` in the repository): SI units inside, ISO 2631-1 basicentric axes (x forward, y left,
 //! z up), the body lives in the x–z plane, pitch is rotation about +y (positive tips +z towards +x).
 #![warn(missing_docs)]
 
