@@ -8,7 +8,7 @@ use seatdyn::validation::datasets::{load_dir, Dataset};
 use seatdyn::validation::softening::{softening_check, SOFTENING_POSTURE};
 use seatdyn::validation::checks::{
     all_passed, cross_posture_checks, dataset_checks, posture_checks, posture_response, status,
-    CheckResult, CurveComparison, PostureResponse,
+    CheckResult,
 };
 use seatdyn::output::report::write_report;
 

@@ -2,7 +2,6 @@
 //! the `model:` path rewritten to resolve from the output's folder, and the fit's provenance on top; written
 //! atomically and reloaded to check that it reproduces the fit.
 
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use super::atomic::{same_file, write_atomic};
