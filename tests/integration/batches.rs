@@ -3,14 +3,14 @@
 
 use std::path::{Path, PathBuf};
 
-use seatdyn::validation::sensitivity::{
-    self, batch_checks, batch_grid, factor, pearson, percentile, Plan, Shard, Vary,
-};
 use seatdyn::mechanics::System;
 use seatdyn::model::Model;
 use seatdyn::output::variants;
+use seatdyn::validation::sensitivity::{
+    self, batch_checks, batch_grid, factor, pearson, percentile, Plan, Shard, Vary,
+};
 
-const EXAMPLE: &str = "postures/example-upright.yaml";
+use crate::common::{model, read, EXAMPLE};
 
 fn plan(variants: usize, vary: &[&str]) -> Plan {
     Plan {
@@ -43,7 +43,7 @@ fn requests_parse_or_say_what_to_write() {
     for bad in ["0/4", "5/4", "1", "a/b"] {
         assert!(bad.parse::<Shard>().is_err(), "{bad}");
     }
-    let model = Model::load(EXAMPLE).unwrap();
+    let model = model(EXAMPLE);
     let e = sensitivity::resolve(&model, &[("joints.lumbr.stiffness=±10".parse().unwrap())])
         .unwrap_err();
     assert!(
@@ -99,13 +99,9 @@ fn write_shard(models: &[Model], plan: &Plan, shard: Shard, dir: &Path) -> PathB
     dir.to_path_buf()
 }
 
-fn read(dir: &Path, name: &str) -> String {
-    std::fs::read_to_string(dir.join(name)).unwrap()
-}
-
 #[test]
 fn shards_merge_into_exactly_the_unsharded_study() {
-    let models = vec![Model::load(EXAMPLE).unwrap()];
+    let models = vec![model(EXAMPLE)];
     let p = plan(
         10,
         &[
@@ -127,9 +123,12 @@ fn shards_merge_into_exactly_the_unsharded_study() {
         "sensitivity.csv",
         "plan.json",
     ] {
-        assert_eq!(read(&whole, f), read(&merged, f), "{f}");
+        assert_eq!(read(whole.join(f)), read(merged.join(f)), "{f}");
     }
-    assert_eq!(read(&whole, "plan.json").matches("\"seed\": 7").count(), 1);
+    assert_eq!(
+        read(whole.join("plan.json")).matches("\"seed\": 7").count(),
+        1
+    );
 
     // A missing shard, a shard of another study and no shards at all are errors that say so.
     let e = variants::merge(&parts[..2], &tmp.path().join("m2"))
@@ -162,7 +161,7 @@ fn shards_merge_into_exactly_the_unsharded_study() {
 #[test]
 fn a_stiffer_seat_contact_raises_the_resonance() {
     // The buttock spring carries the body's principal vertical mode: stiffer tissue, higher resonance.
-    let models = vec![Model::load(EXAMPLE).unwrap()];
+    let models = vec![model(EXAMPLE)];
     let p = plan(40, &["couplings.ischial.normal.stiffness=±40"]);
     let (c, q) = sensitivity::rows(&run(&models, &p, Shard::ALL));
     let s = sensitivity::summarise(&c, &q);
@@ -179,13 +178,13 @@ fn a_stiffer_seat_contact_raises_the_resonance() {
 
 #[test]
 fn a_shard_cut_short_is_refused() {
-    let models = vec![Model::load(EXAMPLE).unwrap()];
+    let models = vec![model(EXAMPLE)];
     let p = plan(9, &["joints.*.stiffness=±20"]);
     let tmp = tempfile::tempdir().unwrap();
     let dirs = write_shards(&models, &p, 3, tmp.path());
     // A killed job leaves a file cut at a line end: drop the last variant's rows of shard 2.
     let f = dirs[1].join("variants-2-of-3.csv");
-    let text = std::fs::read_to_string(&f).unwrap();
+    let text = read(&f);
     let kept: Vec<&str> = text.lines().filter(|l| !l.starts_with("7,")).collect();
     std::fs::write(&f, kept.join("\n") + "\n").unwrap();
     let e = variants::merge(&dirs, &tmp.path().join("m"))

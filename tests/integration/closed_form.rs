@@ -1,19 +1,14 @@
 //! Small models whose responses are known in closed form: the FRFs must agree to round-off.
 
 use std::f64::consts::PI;
-use std::path::Path;
 
 use nalgebra::Complex;
 use seatdyn::analysis::{frequency_response, linearise, modes, Method};
 use seatdyn::mechanics::System;
-use seatdyn::model::Model;
+
+use crate::common::{inline_model, inline_system, two_mass};
 
 type C = Complex<f64>;
-
-fn system(posture: &str, urdf: &str) -> System {
-    let model = Model::from_texts(Path::new("inline/posture.yaml"), posture, urdf).unwrap();
-    System::new(model).unwrap()
-}
 
 const ONE_MASS_URDF: &str = r#"<robot name="one">
   <link name="mass"><inertial><mass value="62.5"/><inertia ixx="1" iyy="1.3" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
@@ -32,7 +27,7 @@ fn rel_err(a: C, b: C) -> f64 {
 #[test]
 fn base_excited_mass_spring_damper_matches_the_closed_form() {
     let (m, k, c) = (62.5, 6.0e4, 1.1e3);
-    let sys = system(ONE_MASS_POSTURE, ONE_MASS_URDF);
+    let sys = inline_system(ONE_MASS_POSTURE, ONE_MASS_URDF);
     let lin = linearise(&sys);
     let freqs = grid();
     for method in [Method::Modal, Method::Direct] {
@@ -63,24 +58,16 @@ fn base_excited_mass_spring_damper_matches_the_closed_form() {
 
 #[test]
 fn the_static_seat_load_of_a_held_posture_is_the_weight() {
-    let sys = system(ONE_MASS_POSTURE, ONE_MASS_URDF);
+    let sys = inline_system(ONE_MASS_POSTURE, ONE_MASS_URDF);
     let lin = linearise(&sys);
     assert!((lin.static_forces[0][1] - 62.5 * 9.80665).abs() < 1e-9);
     assert!(lin.static_forces[0][0].abs() < 1e-12);
 }
 
-const TWO_MASS_URDF: &str = r#"<robot name="two">
-  <link name="pelvis"><inertial><mass value="31.1"/><inertia ixx="1" iyy="0.8" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
-  <link name="torso"><inertial><origin xyz="0.03 0 0.2"/><mass value="24.3"/><inertia ixx="1" iyy="0.9" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
-  <joint name="spine" type="prismatic"><parent link="pelvis"/><child link="torso"/><origin xyz="0 0 0.15"/><axis xyz="0 0 1"/></joint>
-</robot>"#;
-
-const TWO_MASS_POSTURE: &str = "schema: 1\nname: two-dof\nmodel: two.urdf\nroot: { link: pelvis, position: [0, 0, 0.1], free: [z] }\njoints:\n  spine: { stiffness: 3.7e4, damping: 410.0 }\nsupports:\n  seat_pan: { input: seat }\ncouplings:\n  - name: cushion\n    a: { link: pelvis }\n    b: { support: seat_pan }\n    normal: { stiffness: 4.29e4, damping: 721.0 }\ninputs:\n  seat: [z]\nsensors:\n  pelvis: { link: pelvis }\n  torso: { link: torso, point: [0.03, 0, 0.2] }\npreload: hold\n";
-
 #[test]
 fn two_masses_in_series_match_cramers_rule() {
     let (m1, m2, k1, c1, k2, c2) = (31.1, 24.3, 4.29e4, 721.0, 3.7e4, 410.0);
-    let sys = system(TWO_MASS_POSTURE, TWO_MASS_URDF);
+    let sys = two_mass();
     let lin = linearise(&sys);
     let freqs = grid();
     let frf = frequency_response(&sys.model, &lin, &freqs, &[0], Method::Auto).unwrap();
@@ -120,7 +107,7 @@ fn an_inverted_pendulum_is_softened_by_gravity() {
     // Upright rod on a torsion spring, leaning by θ₀: K = k − m g l cos θ₀ about the pivot.
     let (m, l, ic, k, g) = (18.7, 0.31, 0.41, 420.0, 9.80665);
     for lean in [0.0f64, 15.0, 40.0] {
-        let sys = system(&pendulum_posture(lean, "hold"), PENDULUM_URDF);
+        let sys = inline_system(&pendulum_posture(lean, "hold"), PENDULUM_URDF);
         let lin = linearise(&sys);
         let kg = k - m * g * l * lean.to_radians().cos();
         assert!(
@@ -143,7 +130,7 @@ fn an_inverted_pendulum_is_softened_by_gravity() {
 fn a_relaxed_pendulum_settles_where_spring_and_gravity_balance() {
     // preload free: k θ = m g l sin(θ₀ + θ) ... solved by the engine; check the balance it found.
     let (m, l, k, g) = (18.7, 0.31, 420.0, 9.80665);
-    let sys = system(&pendulum_posture(10.0, "free"), PENDULUM_URDF);
+    let sys = inline_system(&pendulum_posture(10.0, "free"), PENDULUM_URDF);
     let theta = sys.equilibrium[0];
     let spring = k * (theta - 10f64.to_radians());
     assert!(
@@ -156,7 +143,7 @@ fn a_relaxed_pendulum_settles_where_spring_and_gravity_balance() {
 #[test]
 fn an_unsupported_body_is_reported_by_coordinate() {
     let posture = ONE_MASS_POSTURE.replace("free: [z]", "free: [x, z]");
-    let model = Model::from_texts(Path::new("inline/p.yaml"), &posture, ONE_MASS_URDF).unwrap();
+    let model = inline_model(&posture, ONE_MASS_URDF);
     let err = System::new(model).unwrap_err().to_string();
     assert!(err.contains("root_x") && !err.contains("root_z"), "{err}");
 }
@@ -170,7 +157,7 @@ fn a_preloaded_cubic_spring_is_linearised_with_its_tangent() {
         "normal: { stiffness: 6.0e4, damping: 1.1e3 }",
         "normal: { stiffness: 6.0e4, cubic: -5.0e7, damping: 1.1e3 }",
     );
-    let sys = system(&posture, ONE_MASS_URDF);
+    let sys = inline_system(&posture, ONE_MASS_URDF);
     let mut d: f64 = -m * g / k;
     for _ in 0..50 {
         d -= (k * d + k3 * d.powi(3) + m * g) / (k + 3.0 * k3 * d * d);
@@ -193,7 +180,7 @@ fn a_force_deflection_table_carries_the_weight_on_its_own_segment() {
     // Piecewise-linear cushion: 40 kN/m up to 5 mm of compression, 120 kN/m beyond. 613 N compresses it
     // past the knee, so the linear model uses the stiff segment's slope.
     let posture = ONE_MASS_POSTURE.replace("normal: { stiffness: 6.0e4, damping: 1.1e3 }", "normal: { table: [[-0.05, -5400.0], [-0.005, -200.0], [0.0, 0.0], [0.01, 400.0]], damping: 1.1e3 }");
-    let sys = system(&posture, ONE_MASS_URDF);
+    let sys = inline_system(&posture, ONE_MASS_URDF);
     let lin = linearise(&sys);
     let slope = (5400.0 - 200.0) / 0.045;
     assert!(

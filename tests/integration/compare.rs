@@ -1,27 +1,19 @@
 //! `seatdyn compare`: every cell agrees with what the FRF and modes give for the same posture, and SEAT
 //! for a flat spectrum agrees with a direct trapezoidal integral.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use seatdyn::analysis::{frequency_response, linearise, modes, Method};
-use seatdyn::output::compare_csv::{csv_row, header};
-use seatdyn::validation::compare::{compare_posture, CompareOptions, Spectrum};
 use seatdyn::exposure::weighting::Weighting;
+use seatdyn::output::compare_csv::{csv_row, header};
 use seatdyn::validation::checks::grid;
-use seatdyn::mechanics::System;
-use seatdyn::model::Model;
+use seatdyn::validation::compare::{compare_posture, CompareOptions, Spectrum};
 
-fn posture(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
-}
-
-fn system(rel: &str) -> System {
-    System::new(Model::load(posture(rel)).unwrap()).unwrap()
-}
+use crate::common::{repo, system, BRANCHED, EXAMPLE};
 
 #[test]
 fn rows_agree_with_the_frf_and_the_modes() {
-    for rel in ["postures/example-upright.yaml", "tests/data/branched.yaml"] {
+    for rel in [EXAMPLE, BRANCHED] {
         let sys = system(rel);
         let (row, curves) = compare_posture(&sys, &CompareOptions::default()).unwrap();
         let lin = linearise(&sys);
@@ -94,7 +86,7 @@ fn rows_agree_with_the_frf_and_the_modes() {
 
 #[test]
 fn seat_for_a_flat_spectrum_matches_a_direct_integral() {
-    let sys = system("postures/example-upright.yaml");
+    let sys = system(EXAMPLE);
     let f: Vec<f64> = (1..=160).map(|i| 0.5 * i as f64).collect(); // 0.5–80 Hz
     let text: String = std::iter::once("frequency_hz,psd_m2s4_per_hz\n".to_string())
         .chain(f.iter().map(|f| format!("{f},0.02\n")))
@@ -147,7 +139,7 @@ fn spectrum_errors_name_the_line_and_the_plot_has_every_posture() {
     let e = Spectrum::parse(p, "frequency_hz,psd_m2s4_per_hz\n1,1\n2,-1\n").unwrap_err();
     assert_eq!(e.location.line, Some(3), "{e}");
 
-    let curves: Vec<_> = ["postures/example-upright.yaml", "tests/data/branched.yaml"]
+    let curves: Vec<_> = [EXAMPLE, BRANCHED]
         .iter()
         .map(|r| {
             compare_posture(&system(r), &CompareOptions::default())
@@ -175,8 +167,8 @@ fn the_command_writes_one_row_per_posture_and_the_plot() {
     let (csv, svg) = (dir.path().join("t.csv"), dir.path().join("p.svg"));
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_seatdyn"))
         .arg("compare")
-        .arg(posture("postures/example-upright.yaml"))
-        .arg(posture("tests/data/branched.yaml"))
+        .arg(repo(EXAMPLE))
+        .arg(repo(BRANCHED))
         .arg("-o")
         .arg(&csv)
         .arg("--plot")

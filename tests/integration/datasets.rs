@@ -7,25 +7,19 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use seatdyn::analysis::eigen::C64;
-use seatdyn::validation::datasets::{compare, CsvLayout, Dataset, ModelCurve};
 use seatdyn::validation::checks::{dataset_checks, posture_response, status, PostureResponse};
-use seatdyn::mechanics::System;
-use seatdyn::model::Model;
+use seatdyn::validation::datasets::{compare, CsvLayout, Dataset, ModelCurve};
 
-fn repo(p: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(p)
-}
+use crate::common::{self, read, repo, system, BRANCHED, EXAMPLE};
 
 fn response(posture: &str) -> PostureResponse {
-    posture_response(&System::new(Model::load(repo(posture)).unwrap()).unwrap())
+    posture_response(&system(posture))
 }
 
 /// Writes `<dir>/<stem>.csv` and its sidecar, returns the CSV path.
 fn write(dir: &Path, stem: &str, csv: &str, yaml: &str) -> PathBuf {
-    let p = dir.join(format!("{stem}.csv"));
-    std::fs::write(&p, csv).unwrap();
-    std::fs::write(dir.join(format!("{stem}.yaml")), yaml).unwrap();
-    p
+    common::write(dir, &format!("{stem}.yaml"), yaml);
+    common::write(dir, &format!("{stem}.csv"), csv)
 }
 
 const SIDECAR: &str = "quantity: AM_seat_pan_z\nposture: example-upright\nsource: test\n";
@@ -117,8 +111,7 @@ fn malformed_datasets_name_file_and_line() {
     let good = "frequency_hz,magnitude\n1,50\n4,90\n8,30\n";
 
     // Missing sidecar.
-    let p = d.join("lonely.csv");
-    std::fs::write(&p, good).unwrap();
+    let p = common::write(d, "lonely.csv", good);
     let e = Dataset::load(&p).unwrap_err().to_string();
     assert!(e.contains("lonely.yaml") && e.contains("sidecar"), "{e}");
 
@@ -195,7 +188,7 @@ fn own_curve_csv(resp: &PostureResponse, step: usize, offset: f64, normalise: bo
 
 #[test]
 fn the_models_own_curve_gives_zero_error_and_r2_of_one() {
-    let resp = response("postures/example-upright.yaml");
+    let resp = response(EXAMPLE);
     let dir = tempfile::tempdir().unwrap();
     for (stem, normalised) in [("own", false), ("own-normalised", true)] {
         let yaml = format!("{SIDECAR}normalised: {normalised}\n");
@@ -225,7 +218,7 @@ fn the_models_own_curve_gives_zero_error_and_r2_of_one() {
 fn a_known_offset_gives_the_closed_form_rms_error() {
     // Data = |AM| + c at every data point: every residual is −c, so the r.m.s. error is c exactly, the
     // peak moves up by c at the same frequency and R² = 1 − n c² / Σ(m_i − m̄)².
-    let resp = response("postures/example-upright.yaml");
+    let resp = response(EXAMPLE);
     let c = 3.25;
     let dir = tempfile::tempdir().unwrap();
     let d = Dataset::load(write(
@@ -251,7 +244,7 @@ fn a_known_offset_gives_the_closed_form_rms_error() {
 
 #[test]
 fn datasets_for_other_postures_are_not_applicable_and_missing_quantities_fail() {
-    let resp = response("tests/data/branched.yaml");
+    let resp = response(BRANCHED);
     let dir = tempfile::tempdir().unwrap();
     let csv = "frequency_hz,magnitude\n1,1.0\n4,1.8\n8,0.6\n";
     let other = Dataset::load(write(
@@ -281,7 +274,7 @@ fn datasets_for_other_postures_are_not_applicable_and_missing_quantities_fail() 
 
 #[test]
 fn an_acceptance_criterion_decides_pass_or_fail() {
-    let resp = response("postures/example-upright.yaml");
+    let resp = response(EXAMPLE);
     let dir = tempfile::tempdir().unwrap();
     let csv = own_curve_csv(&resp, 11, 2.0, false);
     let strict = format!("{SIDECAR}acceptance: {{ max_rms_error: 1.0 }}\n");
@@ -304,14 +297,13 @@ fn validate_writes_the_report_with_plots() {
     // The shipped Fairley & Griffin curve, retargeted at the example posture.
     let shipped = repo("data/biodynamics/curves/fairley-griffin-1989-1dof-normalised-am");
     std::fs::copy(shipped.with_extension("csv"), data.join("fg.csv")).unwrap();
-    let yaml = std::fs::read_to_string(shipped.with_extension("yaml"))
-        .unwrap()
+    let yaml = read(shipped.with_extension("yaml"))
         .replace("posture: normal-no-backrest", "posture: example-upright");
-    std::fs::write(data.join("fg.yaml"), yaml).unwrap();
+    common::write(&data, "fg.yaml", &yaml);
     let report = dir.path().join("report");
     let out = Command::new(env!("CARGO_BIN_EXE_seatdyn"))
         .arg("validate")
-        .arg(repo("postures/example-upright.yaml"))
+        .arg(repo(EXAMPLE))
         .arg("--dataset")
         .arg(&data)
         .arg("--dataset")
@@ -402,7 +394,7 @@ fn a_malformed_dataset_makes_validate_exit_2_naming_file_and_line() {
     );
     let out = Command::new(env!("CARGO_BIN_EXE_seatdyn"))
         .arg("validate")
-        .arg(repo("postures/example-upright.yaml"))
+        .arg(repo(EXAMPLE))
         .arg("--dataset")
         .arg(dir.path())
         .output()

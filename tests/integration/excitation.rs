@@ -3,13 +3,10 @@
 //! pulse closed forms, a CSV record of a sine integrated back to the sine, and error messages.
 
 use seatdyn::analysis::excitation::{ExcitationError, Excitations, Signal, RANDOM_DEFAULT_PERIOD};
-use seatdyn::model::Model;
 use std::f64::consts::PI;
 use std::path::Path;
 
-fn model() -> Model {
-    Model::load("tests/data/branched.yaml").unwrap()
-}
+use crate::common::{model, write, BRANCHED};
 
 fn signal(spec: &str) -> Signal {
     Signal::parse(spec, Path::new(".")).unwrap_or_else(|e| panic!("{spec}: {e}"))
@@ -75,7 +72,7 @@ fn every_kind_starts_from_rest_and_is_consistent() {
             0.3 + (2.0 * PI * 3.0 * t).sin() + 0.5 * (2.0 * PI * 7.3 * t).cos()
         );
     }
-    std::fs::write(dir.path().join("rec.csv"), csv).unwrap();
+    write(dir.path(), "rec.csv", &csv);
     let specs = [
         ("sine(freq=2,accel=1,phase_deg=90)", 6.0),
         ("sine(freq=10,accel=3,ramp=0.05)", 1.0),
@@ -380,7 +377,7 @@ fn file_record_of_a_sine_integrates_to_the_sine() {
         let t = i as f64 / fs;
         csv += &format!("{},{:.17e},1\n", t_first + t, amp / 9.80665 * (w * t).sin());
     }
-    std::fs::write(dir.path().join("sine.csv"), csv).unwrap();
+    write(dir.path(), "sine.csv", &csv);
     let s = Signal::parse(
         "file(path=sine.csv,column=a_seat_z,scale=9.80665)",
         dir.path(),
@@ -404,7 +401,7 @@ fn file_record_of_a_sine_integrates_to_the_sine() {
 #[test]
 fn file_errors_name_the_file_line_and_columns() {
     let dir = tempfile::tempdir().unwrap();
-    let write = |name: &str, text: &str| std::fs::write(dir.path().join(name), text).unwrap();
+    let write = |name: &str, text: &str| write(dir.path(), name, text);
     write("bad.csv", "time_s,a\n0,0\n0.01,1\n0.02,abc\n0.03,0\n");
     write("back.csv", "time_s,a\n0,0\n0.01,1\n0.01,2\n0.03,0\n");
     write("short.csv", "time_s,a\n0,0\n0.01\n");
@@ -439,7 +436,7 @@ fn file_errors_name_the_file_line_and_columns() {
 
 #[test]
 fn bad_specs_name_the_problem_and_the_options() {
-    let m = model();
+    let m = model(BRANCHED);
     let err = |specs: &[&str]| -> ExcitationError {
         let specs: Vec<String> = specs.iter().map(|s| s.to_string()).collect();
         Excitations::parse(&specs, &m, Path::new(".")).unwrap_err()
@@ -527,7 +524,7 @@ fn bad_specs_name_the_problem_and_the_options() {
 
 #[test]
 fn excitations_fill_the_inputs_in_model_order() {
-    let m = model();
+    let m = model(BRANCHED);
     let specs: Vec<String> = [
         "floor:z=pulse(peak=5,duration=0.5,start=1)",
         " seat:x = sine(freq=2,accel=0.5) ",

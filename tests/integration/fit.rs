@@ -2,41 +2,41 @@
 //! reproduces the report, the input is never overwritten, and bad paths, bounds and targets are errors
 //! with hints.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use seatdyn::output::fitted_posture::{write_fitted, FittedPostureError};
-use seatdyn::validation::features::features;
-use seatdyn::validation::fit::{fit, fit_grid, parse_param, FitOptions, FitProblem, Target};
 use seatdyn::mechanics::System;
 use seatdyn::model::parameters::{list, Parameter};
-use seatdyn::model::Model;
+use seatdyn::output::fitted_posture::{write_fitted, FittedPostureError};
+use seatdyn::validation::features::features;
+use seatdyn::validation::fit::{
+    fit, fit_grid, parse_param, FitOptions, FitProblem, FitReport, Target,
+};
 
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
+use crate::common::{example_copy, model, read, write, BRANCHED, EXAMPLE};
+
+/// `problem` fitted from one start (each test's starting values are near enough for one local search).
+fn fit_once(problem: &FitProblem) -> FitReport {
+    let options = FitOptions {
+        starts: 1,
+        ..FitOptions::default()
+    };
+    fit(problem, options, &|| {}).unwrap()
 }
 
-fn example() -> PathBuf {
-    root().join("postures/example-upright.yaml")
-}
-
-/// A copy of the example posture and its URDF in `dir` (`dir/postures`, `dir/models`), so nothing a test
-/// writes can touch the shipped files.
-fn example_copy(dir: &Path) -> PathBuf {
-    for sub in ["postures", "models"] {
-        std::fs::create_dir_all(dir.join(sub)).unwrap();
-    }
-    let urdf = "models/example-seated-5seg.urdf";
-    std::fs::copy(root().join(urdf), dir.join(urdf)).unwrap();
-    let p = dir.join("postures/example-upright.yaml");
-    std::fs::copy(example(), &p).unwrap();
-    p
+/// The first fitted value is the example's buttock stiffness, 4.29e4 N/m, to 1e-4.
+fn assert_recovers_4_29e4(report: &FitReport) {
+    assert!(
+        (report.values[0] / 4.29e4 - 1.0).abs() < 1e-4,
+        "{:?}",
+        report.values
+    );
 }
 
 #[test]
 fn fit_recovers_known_parameters_from_wrong_starting_values() {
     // Targets made from the model itself at its true buttock-tissue stiffness and damping (Wei & Griffin
     // 1998 values in the example); the fit starts from both values 2.2 times too large.
-    let truth = Model::load(example()).unwrap();
+    let truth = model(EXAMPLE);
     let bounded: Vec<_> = [
         "couplings.ischial.normal.stiffness=1e4:2e5",
         "couplings.ischial.normal.damping=100:5000",
@@ -76,22 +76,18 @@ fn fit_recovers_known_parameters_from_wrong_starting_values() {
 fn the_written_posture_reloads_and_reproduces_the_report() {
     let dir = tempfile::tempdir().unwrap();
     let input = example_copy(dir.path());
-    let model = Model::load(&input).unwrap();
-    let params = vec![parse_param(&model, "couplings.ischial.normal.stiffness=1e4:2e5").unwrap()];
+    let start = model(&input);
+    let params = vec![parse_param(&start, "couplings.ischial.normal.stiffness=1e4:2e5").unwrap()];
     let targets = vec![Target::parse("am_peak_hz=5.0").unwrap()];
-    let problem = FitProblem::new(model, params, targets).unwrap();
-    let options = FitOptions {
-        starts: 1,
-        ..FitOptions::default()
-    };
-    let report = fit(&problem, options, &|| {}).unwrap();
+    let problem = FitProblem::new(start, params, targets).unwrap();
+    let report = fit_once(&problem);
     assert!(report.fitted.residuals[0][0].abs() < 1e-6, "{report:?}");
     // Into another directory: the `model:` path must be rewritten to resolve from there.
     std::fs::create_dir_all(dir.path().join("out/deeper")).unwrap();
     let out = dir.path().join("out/deeper/fitted.yaml");
     write_fitted(&problem, &report, "seatdyn fit (test)", &out).unwrap();
 
-    let reloaded = Model::load(&out).unwrap();
+    let reloaded = model(&out);
     assert_eq!(
         std::fs::canonicalize(&reloaded.urdf_file).unwrap(),
         std::fs::canonicalize(dir.path().join("models/example-seated-5seg.urdf")).unwrap()
@@ -101,8 +97,8 @@ fn the_written_posture_reloads_and_reproduces_the_report() {
     let f = features(&System::new(reloaded).unwrap(), &fit_grid(), true).unwrap();
     assert_eq!(f, report.fitted.features);
 
-    let text = std::fs::read_to_string(&out).unwrap();
-    let original = std::fs::read_to_string(&input).unwrap();
+    let text = read(&out);
+    let original = read(&input);
     assert!(text.starts_with("# Fitted by `seatdyn fit`"));
     assert!(text.contains("# command: seatdyn fit (test)"));
     assert!(text.contains("stiffness fitted by seatdyn fit against am_peak_hz=5 (was 4.29e4)"));
@@ -121,8 +117,8 @@ fn the_written_posture_reloads_and_reproduces_the_report() {
 fn an_output_that_is_the_input_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let input = example_copy(dir.path());
-    let before = std::fs::read_to_string(&input).unwrap();
-    let model = Model::load(&input).unwrap();
+    let before = read(&input);
+    let model = model(&input);
     let params = vec![parse_param(&model, "joints.neck.damping=1:100").unwrap()];
     let problem =
         FitProblem::new(model, params, vec![Target::parse("am_peak_hz=5").unwrap()]).unwrap();
@@ -141,12 +137,12 @@ fn an_output_that_is_the_input_is_refused() {
             .contains("hint: write the fitted posture to a new file"),
         "{e}"
     );
-    assert_eq!(std::fs::read_to_string(&input).unwrap(), before);
+    assert_eq!(read(&input), before);
 }
 
 #[test]
 fn bad_paths_bounds_and_targets_are_errors_with_hints() {
-    let model = Model::load(example()).unwrap();
+    let model = model(EXAMPLE);
     let e = parse_param(&model, "joints.lumbr.stiffness=1:2")
         .unwrap_err()
         .to_string();
@@ -199,7 +195,7 @@ fn bad_paths_bounds_and_targets_are_errors_with_hints() {
 #[test]
 fn parameter_paths_follow_the_posture() {
     // The branched test model: a prismatic joint, a link-link coupling and a coupling without shear.
-    let model = Model::load(root().join("tests/data/branched.yaml")).unwrap();
+    let model = model(BRANCHED);
     let paths: Vec<String> = list(&model).into_iter().map(|p| p.path).collect();
     for p in [
         "joints.viscera_slide.stiffness",
@@ -224,7 +220,7 @@ fn a_curve_dataset_target_recovers_the_stiffness_that_made_it() {
     // The dataset is the example's own normalised apparent mass (seatdyn's CSV layout, with sidecar), at
     // frequencies on the fit grid, so the truth has zero residual.
     let dir = tempfile::tempdir().unwrap();
-    let truth = Model::load(example()).unwrap();
+    let truth = model(EXAMPLE);
     let sys = System::new(truth.clone()).unwrap();
     let lin = seatdyn::analysis::linearise(&sys);
     let freqs: Vec<f64> = (0..=39).map(|i| 0.5 + 0.5 * i as f64).collect();
@@ -241,31 +237,19 @@ fn a_curve_dataset_target_recovers_the_stiffness_that_made_it() {
     for (f, h) in freqs.iter().zip(am) {
         csv.push_str(&format!("{f},{}\n", (h / am[0]).norm()));
     }
-    std::fs::write(dir.path().join("self.csv"), csv).unwrap();
-    std::fs::write(
-        dir.path().join("self.yaml"),
+    let csv = write(dir.path(), "self.csv", &csv);
+    write(
+        dir.path(),
+        "self.yaml",
         "quantity: AM_seat_pan_z\nposture: example-upright\nnormalised: true\nsource: the model itself (test)\n",
-    )
-    .unwrap();
-    let target = Target::parse(&format!(
-        "dataset:{}",
-        dir.path().join("self.csv").display()
-    ))
-    .unwrap();
+    );
+    let target = Target::parse(&format!("dataset:{}", csv.display())).unwrap();
     let p = parse_param(&truth, "couplings.ischial.normal.stiffness=1e4:2e5").unwrap();
     let mut wrong = truth.clone();
     p.parameter.set(&mut wrong, 2.0 * 4.29e4);
     let problem = FitProblem::new(wrong, vec![p], vec![target]).unwrap();
-    let options = FitOptions {
-        starts: 1,
-        ..FitOptions::default()
-    };
-    let report = fit(&problem, options, &|| {}).unwrap();
-    assert!(
-        (report.values[0] / 4.29e4 - 1.0).abs() < 1e-4,
-        "{:?}",
-        report.values
-    );
+    let report = fit_once(&problem);
+    assert_recovers_4_29e4(&report);
     assert!(
         report.fitted.residuals[0][0] < 1e-5,
         "{:?}",
@@ -277,7 +261,7 @@ fn a_curve_dataset_target_recovers_the_stiffness_that_made_it() {
 fn the_command_refuses_to_overwrite_its_input_and_writes_a_new_posture() {
     let dir = tempfile::tempdir().unwrap();
     let input = example_copy(dir.path());
-    let before = std::fs::read_to_string(&input).unwrap();
+    let before = read(&input);
     let run = |out: &Path| {
         std::process::Command::new(env!("CARGO_BIN_EXE_seatdyn"))
             .arg("fit")
@@ -296,17 +280,17 @@ fn the_command_refuses_to_overwrite_its_input_and_writes_a_new_posture() {
     let o = run(&dir.path().join("postures/./example-upright.yaml"));
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("is the input posture"));
-    assert_eq!(std::fs::read_to_string(&input).unwrap(), before);
+    assert_eq!(read(&input), before);
     let out = dir.path().join("fitted.yaml");
     let o = run(&out);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let text = std::fs::read_to_string(&out).unwrap();
+    let text = read(&out);
     assert!(text.contains("#   start 1: cost"), "{text}");
     assert!(
         text.contains("\nmodel: models/example-seated-5seg.urdf\n"),
         "{text}"
     );
-    Model::load(&out).unwrap();
+    model(&out);
 }
 
 #[test]
@@ -315,7 +299,7 @@ fn tied_parameters_share_one_fitted_value() {
     // value from a start at half of it, against targets made at the truth.
     let dir = tempfile::tempdir().unwrap();
     let input = example_copy(dir.path());
-    let truth = Model::load(&input).unwrap();
+    let truth = model(&input);
     let f = features(&System::new(truth.clone()).unwrap(), &fit_grid(), true).unwrap();
     let tie = "couplings.ischial.normal.stiffness,couplings.thigh.normal.stiffness=1e4:2e5";
     let p = parse_param(&truth, tie).unwrap();
@@ -326,19 +310,11 @@ fn tied_parameters_share_one_fitted_value() {
     }
     let target = Target::parse(&format!("am_normalised_1dof={}:{}", f.f0_hz, f.zeta)).unwrap();
     let problem = FitProblem::new(wrong, vec![p], vec![target]).unwrap();
-    let options = FitOptions {
-        starts: 1,
-        ..FitOptions::default()
-    };
-    let report = fit(&problem, options, &|| {}).unwrap();
-    assert!(
-        (report.values[0] / 4.29e4 - 1.0).abs() < 1e-4,
-        "{:?}",
-        report.values
-    );
+    let report = fit_once(&problem);
+    assert_recovers_4_29e4(&report);
     let out = dir.path().join("tied.yaml");
     write_fitted(&problem, &report, "test", &out).unwrap();
-    let m = Model::load(&out).unwrap();
+    let m = model(&out);
     assert_eq!(m.couplings[0].normal.stiffness, report.values[0]);
     assert_eq!(m.couplings[1].normal.stiffness, report.values[0]);
 
@@ -361,7 +337,7 @@ fn a_renamed_fit_can_be_validated_beside_its_source() {
     let status = std::process::Command::new(env!("CARGO_BIN_EXE_seatdyn"))
         .args([
             "fit",
-            "postures/example-upright.yaml",
+            EXAMPLE,
             "--target",
             "am_normalised_1dof",
             "--param",
@@ -380,11 +356,11 @@ fn a_renamed_fit_can_be_validated_beside_its_source() {
         "{}",
         String::from_utf8_lossy(&status.stderr)
     );
-    let m = seatdyn::model::Model::load(&out).unwrap();
+    let m = model(&out);
     assert_eq!(m.name, "example-upright-fitted");
     // Without the rename, validate refuses the pair (exit 2); with it, both run.
     let v = std::process::Command::new(env!("CARGO_BIN_EXE_seatdyn"))
-        .args(["validate", "postures/example-upright.yaml"])
+        .args(["validate", EXAMPLE])
         .arg(&out)
         .output()
         .unwrap();

@@ -29,6 +29,8 @@ use seatdyn::analysis::{frequency_response, linearise, modes, Method};
 use seatdyn::mechanics::System;
 use seatdyn::model::{LoadError, Model};
 
+use crate::common::{files_in, read, BRANCHED, BRANCHED_URDF};
+
 /// Iterations of the committed campaign (release build: a fraction of a second).
 const DEFAULT_ITERS: u64 = 1500;
 /// One case that runs longer than this is a hang.
@@ -77,9 +79,9 @@ struct Case {
 
 fn seeds() -> Vec<Case> {
     let mut out = vec![Case {
-        posture_path: PathBuf::from("tests/data/branched.yaml"),
-        posture: read("tests/data/branched.yaml"),
-        urdf: read("tests/data/branched.urdf"),
+        posture_path: PathBuf::from(BRANCHED),
+        posture: read(BRANCHED),
+        urdf: read(BRANCHED_URDF),
     }];
     // The shipped postures and models, when they exist (other work adds them).
     let mut used_models = HashSet::new();
@@ -117,23 +119,6 @@ fn seeds() -> Vec<Case> {
         }
     }
     out
-}
-
-fn read(path: impl AsRef<Path>) -> String {
-    let path = path.as_ref();
-    std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-}
-
-fn files_in(dir: &str, ext: &str) -> Vec<PathBuf> {
-    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map(|rd| {
-            rd.filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.extension().is_some_and(|x| x == ext))
-                .collect()
-        })
-        .unwrap_or_default();
-    v.sort();
-    v
 }
 
 fn strip_yaml_comment(s: &str) -> &str {
@@ -322,23 +307,19 @@ fn char_boundary(s: &str, mut i: usize) -> usize {
     i
 }
 
-/// Spans of numeric literals.
-fn number_spans(s: &str) -> Vec<(usize, usize)> {
+/// Spans of the runs of `s` that begin where `start(bytes, i)` holds and go on while `more(bytes, j)` does.
+fn spans(
+    s: &str,
+    start: impl Fn(&[u8], usize) -> bool,
+    more: impl Fn(&[u8], usize) -> bool,
+) -> Vec<(usize, usize)> {
     let b = s.as_bytes();
     let mut out = Vec::new();
     let mut i = 0;
     while i < b.len() {
-        let starts = b[i].is_ascii_digit()
-            || ((b[i] == b'-' || b[i] == b'.') && b.get(i + 1).is_some_and(u8::is_ascii_digit));
-        let prev_word = i > 0 && (b[i - 1].is_ascii_alphanumeric() || b[i - 1] == b'_');
-        if starts && !prev_word {
+        if start(b, i) {
             let mut j = i + 1;
-            while j < b.len()
-                && (b[j].is_ascii_digit()
-                    || b[j] == b'.'
-                    || ((b[j] == b'e' || b[j] == b'E') && j + 1 < b.len())
-                    || ((b[j] == b'-' || b[j] == b'+') && (b[j - 1] == b'e' || b[j - 1] == b'E')))
-            {
+            while j < b.len() && more(b, j) {
                 j += 1;
             }
             out.push((i, j));
@@ -350,24 +331,27 @@ fn number_spans(s: &str) -> Vec<(usize, usize)> {
     out
 }
 
+/// Spans of numeric literals.
+fn number_spans(s: &str) -> Vec<(usize, usize)> {
+    let start = |b: &[u8], i: usize| {
+        let starts = b[i].is_ascii_digit()
+            || ((b[i] == b'-' || b[i] == b'.') && b.get(i + 1).is_some_and(u8::is_ascii_digit));
+        let prev_word = i > 0 && (b[i - 1].is_ascii_alphanumeric() || b[i - 1] == b'_');
+        starts && !prev_word
+    };
+    let more = |b: &[u8], j: usize| {
+        b[j].is_ascii_digit()
+            || b[j] == b'.'
+            || ((b[j] == b'e' || b[j] == b'E') && j + 1 < b.len())
+            || ((b[j] == b'-' || b[j] == b'+') && (b[j - 1] == b'e' || b[j - 1] == b'E'))
+    };
+    spans(s, start, more)
+}
+
 /// Spans of identifiers (names, keys, element and attribute names).
 fn word_spans(s: &str) -> Vec<(usize, usize)> {
-    let b = s.as_bytes();
-    let mut out = Vec::new();
-    let mut i = 0;
-    while i < b.len() {
-        if b[i].is_ascii_alphabetic() || b[i] == b'_' {
-            let mut j = i + 1;
-            while j < b.len() && (b[j].is_ascii_alphanumeric() || b[j] == b'_') {
-                j += 1;
-            }
-            out.push((i, j));
-            i = j;
-        } else {
-            i += 1;
-        }
-    }
-    out
+    let word = |b: &[u8], i: usize| b[i].is_ascii_alphanumeric() || b[i] == b'_';
+    spans(s, |b, i| b[i].is_ascii_alphabetic() || b[i] == b'_', word)
 }
 
 /// `attr="..."` spans (the whole attribute) in XML text.
@@ -967,20 +951,43 @@ fn run_with_timeout(c: &Case, limit: Duration) -> Option<Outcome> {
     rx.recv_timeout(limit).ok()
 }
 
+/// The case folders of a corpus folder (each holds `posture.yaml` and, usually, `model.urdf`), sorted. An
+/// error when the folder cannot be read, holds no case, or holds a folder that is not a case: a corpus that
+/// was moved, emptied or mislaid must fail its test, not pass it with nothing replayed.
+fn corpus_cases(dir: &Path) -> Result<Vec<PathBuf>, String> {
+    let entries = std::fs::read_dir(dir)
+        .map_err(|e| format!("the fuzz corpus {} cannot be read: {e}", dir.display()))?;
+    let mut cases = Vec::new();
+    for entry in entries {
+        let path = entry
+            .map_err(|e| format!("the fuzz corpus {} cannot be read: {e}", dir.display()))?
+            .path();
+        if path.join("posture.yaml").is_file() {
+            cases.push(path);
+        } else if path.is_dir() {
+            return Err(format!(
+                "{} is not a corpus case: it holds no posture.yaml",
+                path.display()
+            ));
+        }
+    }
+    if cases.is_empty() {
+        return Err(format!(
+            "the fuzz corpus {} holds no cases (folders with a posture.yaml)",
+            dir.display()
+        ));
+    }
+    cases.sort();
+    Ok(cases)
+}
+
 #[test]
 fn corpus_of_former_crashers_stays_fixed() {
     // SEATDYN_FUZZ_CORPUS replays another folder of the same layout (e.g. new crashers before adding them).
     let dir = std::env::var_os("SEATDYN_FUZZ_CORPUS")
         .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from("tests/data/fuzz-corpus"));
-    let mut cases: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .map(|rd| {
-            rd.filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.join("posture.yaml").exists())
-                .collect()
-        })
-        .unwrap_or_default();
-    cases.sort();
+        .unwrap_or_else(|| crate::common::repo("tests/data/fuzz-corpus"));
+    let cases = corpus_cases(&dir).unwrap_or_else(|e| panic!("{e}"));
     let mut failures = String::new();
     for d in &cases {
         let c = Case {
@@ -1013,6 +1020,27 @@ fn corpus_of_former_crashers_stays_fixed() {
 }
 
 #[test]
+fn a_missing_empty_or_stray_corpus_is_an_error() {
+    let tmp = tempfile::tempdir().unwrap();
+    let e = corpus_cases(&tmp.path().join("absent")).unwrap_err();
+    assert!(e.contains("cannot be read"), "{e}");
+    let e = corpus_cases(tmp.path()).unwrap_err();
+    assert!(e.contains("holds no cases"), "{e}");
+    // Files beside the cases (the README) are fine; a folder without a posture is not.
+    crate::common::write(tmp.path(), "README.md", "# corpus\n");
+    assert!(corpus_cases(tmp.path())
+        .unwrap_err()
+        .contains("holds no cases"));
+    crate::common::write(tmp.path(), "002-b/posture.yaml", "schema: 1\n");
+    crate::common::write(tmp.path(), "001-a/posture.yaml", "schema: 1\n");
+    let cases = corpus_cases(tmp.path()).unwrap();
+    assert_eq!(cases, [tmp.path().join("001-a"), tmp.path().join("002-b")]);
+    crate::common::write(tmp.path(), "003-c/model.urdf", "<robot/>\n");
+    let e = corpus_cases(tmp.path()).unwrap_err();
+    assert!(e.contains("003-c") && e.contains("no posture.yaml"), "{e}");
+}
+
+#[test]
 fn seeds_load() {
     for c in seeds() {
         if let Outcome::Panicked(p) = run(&c) {
@@ -1023,628 +1051,377 @@ fn seeds_load() {
 
 // ---------------------------------------------------------------------------------------------------------
 // Targeted rejections: each names the right file and line and gives a useful hint.
+//
+// One table: a row edits the branched test pair and says where the rejection must point and what it must
+// say. `targeted_rejections` runs every row and reports every row that fails, by name.
 
-const POSTURE: &str = "tests/data/branched.yaml";
+const POSTURE: &str = BRANCHED;
+const URDF_FILE: &str = "branched.urdf";
 
-fn base() -> (String, String) {
-    (read(POSTURE), read("tests/data/branched.urdf"))
+/// The text a row edits, and the file its rejection must name.
+#[derive(Clone, Copy)]
+enum File {
+    Posture,
+    Urdf,
+}
+
+/// How a row makes its input from the base pair.
+enum Edit {
+    /// The first `from` in the row's file replaced by `to`.
+    Replace(&'static str, String),
+    /// Any other change: (posture, URDF) to (posture, URDF).
+    Custom(fn(&str, &str) -> Result<(String, String), String>),
+}
+
+/// The 1-based line the rejection must point at.
+enum Line {
+    /// The first line of the edited file that contains this.
+    Of(&'static str),
+    /// The `n`th (0-based) line of the edited file that contains this.
+    Nth(&'static str, usize),
+    /// The line above the first line of the edited file that contains this.
+    Above(&'static str),
+    /// The first line of the unedited file that contains this.
+    OfBase(&'static str),
+    /// The line after the unedited file's last line.
+    AfterBase,
+    /// This line.
+    At(usize),
+}
+
+/// What a row checks beyond the file, the line and the words.
+enum Extra {
+    /// The message proper (without the hint) mentions this.
+    MessageHas(&'static str),
+    /// The rejection points at a column too.
+    Column,
+    /// The rejection comes within this time.
+    Within(Duration),
+}
+
+struct Row {
+    name: String,
+    file: File,
+    edit: Edit,
+    line: Line,
+    /// The message and hint together mention every one of these.
+    words: Vec<&'static str>,
+    extra: Vec<Extra>,
+}
+
+impl Row {
+    fn and(mut self, extra: Extra) -> Self {
+        self.extra.push(extra);
+        self
+    }
+}
+
+/// A row whose input is `file` with its first `from` replaced by `to`.
+fn row(
+    file: File,
+    name: &str,
+    from: &'static str,
+    to: impl Into<String>,
+    line: Line,
+    words: &[&'static str],
+) -> Row {
+    custom(file, name, Edit::Replace(from, to.into()), line, words)
+}
+
+/// A row whose input is made by `edit`.
+fn custom(file: File, name: &str, edit: Edit, line: Line, words: &[&'static str]) -> Row {
+    Row {
+        name: name.to_string(),
+        file,
+        edit,
+        line,
+        words: words.to_vec(),
+        extra: Vec::new(),
+    }
+}
+
+#[rustfmt::skip] // a table: one row a line
+fn rows() -> Vec<Row> {
+    use File::*;
+    use Line::*;
+    let mut rows = vec![
+        // Unknown keys.
+        row(Posture, "unknown key", "  pitch_deg: -7.0", "  pitch_dg: -7.0", Of("pitch_dg"), &["pitch_dg", "case-sensitive"])
+            .and(Extra::MessageHas("`pitch_deg`")), // the valid keys are listed
+        row(Posture, "unknown key in a flow mapping", "{ stiffness: 4.13e2", "{ stifness: 4.13e2", Of("stifness"), &["stifness", "case-sensitive"]),
+        row(Posture, "missing spring", "  neck:          { stiffness: 4.13e2, damping: 7.3 }\n", "", Of("joints:"), &["`neck`", "stiffness"]),
+        // Unknown names list the valid ones.
+        row(Posture, "unknown joint", "  hip:           {", "  hipp:          {", Of("hipp"), &["`hipp`", "movable joints", "`hip`"]),
+        row(Posture, "unknown joint coordinate", "  neck: -9.0", "  nek: -9.0", Of("nek:"), &["`nek`", "`neck`"]),
+        row(Posture, "a fixed joint has no coordinate", "  hip: 5.0", "  pad_mount: 5.0", Of("pad_mount"), &["fixed", "`hip`"]),
+        row(Posture, "unknown sensor link", "head:   { link: head,", "head:   { link: hed,", Of("link: hed"), &["`hed`", "links:", "`head`"]),
+        row(Posture, "unknown coupling link", "a: { link: viscera,", "a: { link: visceral,", Of("visceral"), &["`visceral`", "`viscera`"]),
+        row(Posture, "root link that is not the URDF root", "  link: pelvis\n", "  link: torso\n", Of("  link: torso"), &["root", "`pelvis`"]),
+        row(Posture, "unknown support", "b: { support: backrest }", "b: { support: backrst }", Of("backrst"), &["`backrst`", "supports:", "`backrest`"]),
+        row(Posture, "unknown channel", "floor:    { input: floor,", "floor:    { input: flor,", Of("input: flor"), &["`flor`", "channels:", "`floor`"]),
+        row(Posture, "a declared channel that moves nothing", "  floor: [z]\n", "  floor: [z]\n  wheel: [x]\n", Of("wheel:"), &["`wheel`", "input:"]),
+        // Springs and dampers.
+        row(Posture, "non-positive coupling stiffness", "normal: { stiffness: 3.3e4", "normal: { stiffness: -1", Of("stiffness: -1"), &["couplings.2.normal", "> 0"]),
+        row(Posture, "negative damping", "damping: 23.7", "damping: -23.7", Of("damping: -23.7"), &["damping", "≥ 0", "N·s/m"]),
+    ];
+    for v in ["0", "-2.21e4", "0.0"] {
+        rows.push(row(Posture, &format!("non-positive joint stiffness {v}"), "stiffness: 2.21e4", format!("stiffness: {v}"), Of("viscera_slide: {"), &["stiffness", "> 0", "N/m"]));
+    }
+    rows.extend([
+        // Non-finite and huge numbers.
+        row(Posture, "NaN gravity", "gravity: 9.80665", "gravity: .nan", Of("gravity:"), &["plain number"]),
+        row(Posture, "infinite joint coordinate", "  neck: -9.0", "  neck: .inf", Of("neck: .inf"), &["plain number"]),
+        row(Posture, "NaN root position", "position: [0.03,", "position: [.nan,", Of("position:"), &["plain number"]),
+        row(Posture, "infinite support origin", "origin: [0.45, 0.0, -0.42]", "origin: [0.45, -.inf, -0.42]", Of("-.inf"), &["plain number"]),
+        row(Posture, "infinite joint stiffness", "stiffness: 1.37e3", "stiffness: .inf", Of("lumbar:        {"), &["N·m/rad"]),
+        row(Posture, "NaN joint damping", "damping: 7.3", "damping: .nan", Of("neck:  "), &["N·s/m"]),
+        row(Posture, "huge root pitch", "pitch_deg: 72.0", "pitch_deg: 1e308", Of("pitch_deg: 1e308"), &["units"]),
+        row(Posture, "huge coupling point", "point: [0.0, 0.0, 0.1]", "point: [0.0, 0.0, 1e300]", Of("1e300"), &["units"]),
+        row(Posture, "huge prismatic coordinate", "viscera_slide: 0.004", "viscera_slide: 1e9", Of("viscera_slide: 1e9"), &["units"]),
+        row(Urdf, "NaN mass", "<mass value=\"4.6\"/>", "<mass value=\"nan\"/>", Of("value=\"nan\""), &["not finite", "plain decimal"]),
+        // This one made the equilibrium solve spin forever (NaN inertia): fuzz-corpus/001.
+        row(Urdf, "infinite inertial rpy", "<origin xyz=\"0.018 0 0.092\" rpy=\"0 0 0\"/>", "<origin xyz=\"0.018 0 0.092\" rpy=\"infinity 0 0\"/>", Of("infinity"), &["not finite", "plain decimal"]),
+        row(Urdf, "huge inertia", "iyy=\"0.943\"", "iyy=\"1e308\"", Of("1e308"), &["implausibly large", "plain decimal"]),
+        row(Urdf, "infinite axis", "<axis xyz=\"0 1 0\"/>", "<axis xyz=\"0 1 inf\"/>", Of("inf\""), &["not finite", "plain decimal"]),
+        row(Urdf, "two numbers for a box size", "<box size=\"0.20 0.32 0.14\"/>", "<box size=\"0.20 0.32\"/>", Of("0.20 0.32\""), &["3 number", "plain decimal"]),
+        row(Urdf, "decimal comma", "<mass value=\"6.1\"/>", "<mass value=\"6,1\"/>", Of("6,1"), &["not a number", "plain decimal"]),
+    ]);
+    rows.extend([
+        // Duplicate names: the second one is named.
+        row(Urdf, "duplicate link", "<link name=\"head\">", "<link name=\"torso\">", Nth("<link name=\"torso\">", 1), &["duplicate link", "`torso`", "unique"]),
+        row(Urdf, "duplicate joint", "<joint name=\"neck\"", "<joint name=\"lumbar\"", Nth("<joint name=\"lumbar\"", 1), &["`lumbar`", "duplicate joint", "unique"]),
+        row(Posture, "duplicate coupling", "  - name: back\n", "  - name: ischial\n", Nth("name: ischial", 1), &["duplicate coupling", "`ischial`", "unique"]),
+        row(Posture, "duplicate joint key", "  neck:          {", "  lumbar:        {", Nth("  lumbar:        {", 1), &["duplicate", "lumbar", "once"]),
+        // Dangling links, loops and disconnected trees.
+        row(Urdf, "dangling child link", "<child link=\"head\"/>", "<child link=\"nowhere\"/>", Of("<joint name=\"neck\""), &["`nowhere`", "does not exist", "`head`"]),
+        row(Urdf, "dangling parent link", "<parent link=\"thigh\"/>", "<parent link=\"thighs\"/>", Of("<joint name=\"pad_mount\""), &["`thighs`", "`thigh`"]),
+        // lumbar: head -> torso, neck: torso -> head: a loop beside the root.
+        row(Urdf, "closed loop", "<parent link=\"pelvis\"/>\n    <child link=\"torso\"/>", "<parent link=\"head\"/>\n    <child link=\"torso\"/>", Of("<link name=\"torso\">"), &["closed loop", "tree"]),
+        row(Urdf, "two parents", "<child link=\"thigh_pad\"/>", "<child link=\"head\"/>", Of("<joint name=\"pad_mount\""), &["already has a parent", "tree"]),
+        row(Urdf, "a link no joint reaches", "<link name=\"thigh_pad\">", "<link name=\"spare\"/>\n  <link name=\"thigh_pad\">", Of("spare"), &["not connected", "`spare`"]),
+        // Unknown URDF elements and attributes, missing ones.
+        row(Urdf, "unknown element", "<link name=\"head\">\n", "<link name=\"head\">\n    <sensor name=\"imu\"/>\n", Of("<sensor"), &["<sensor>", "may contain", "`visual`"]),
+        row(Urdf, "unknown attribute of <origin>", "<origin xyz=\"0 0 0.45\"", "<origin xzy=\"0 0 0.45\"", Of("xzy"), &["`xzy`", "takes", "`xyz`"]),
+        row(Urdf, "unknown attribute of <mass>", "<mass value=\"9.4\"/>", "<mass valeu=\"9.4\"/>", Of("valeu"), &["`valeu`", "`value`"]),
+        row(Urdf, "no <mass>", "    <mass value=\"9.4\"/>\n", "", Above("<origin xyz=\"0.009 0 0.187\""), &["no <mass>", "needs"]),
+        row(Urdf, "no <child>", "    <child link=\"head\"/>\n", "", Of("<joint name=\"neck\""), &["no <child>", "needs"]),
+        // Out-of-plane axes and origins.
+        row(Urdf, "out-of-plane revolute axis", "<axis xyz=\"0 -1 0\"/>", "<axis xyz=\"1 0 0\"/>", Of("<joint name=\"neck\""), &["`neck`", "sagittal", "0 1 0"]),
+        row(Urdf, "out-of-plane prismatic axis", "<axis xyz=\"0.6 0 0.8\"/>", "<axis xyz=\"0.6 0.1 0.8\"/>", Of("<joint name=\"viscera_slide\""), &["`viscera_slide`", "x–z plane"]),
+        row(Urdf, "out-of-plane joint origin", "rpy=\"0 0.1 0\"", "rpy=\"0.1 0.1 0\"", Of("<joint name=\"lumbar\""), &["`lumbar`", "sagittal"]),
+        // Joint types.
+        row(Urdf, "unknown joint type", "<joint name=\"neck\" type=\"revolute\">", "<joint name=\"neck\" type=\"hinge\">", Of("<joint name=\"neck\""), &["`hinge`", "prismatic"]),
+    ]);
+    for t in ["floating", "planar", "spherical"] {
+        rows.push(row(Urdf, &format!("unsupported joint type {t}"), "<joint name=\"neck\" type=\"revolute\">", format!("<joint name=\"neck\" type=\"{t}\">"), Of("<joint name=\"neck\""), &["`neck`", "planar subset", "prismatic"]));
+    }
+    // The schema version.
+    for v in ["2", "0", "1.5", "\"1\"", "one"] {
+        rows.push(row(Posture, &format!("schema {v}"), "schema: 1\n", format!("schema: {v}\n"), At(1), &["schema", "schema 1"]));
+    }
+    rows.extend([
+        row(Posture, "no schema", "schema: 1\n", "", At(1), &["no `schema:`", "schema: 1"]),
+        // Nothing can move.
+        custom(Posture, "no degrees of freedom", Edit::Custom(|p, u| {
+            let mut bad = edit(p, "  free: [x, z, pitch]", "  free: []")?;
+            for j in ["lumbar", "neck", "viscera_slide", "hip"] {
+                bad = bad.lines().filter(|l| !l.trim_start().starts_with(&format!("{j}:"))).map(|l| format!("{l}\n")).collect();
+            }
+            let fixed = u.replace("type=\"revolute\"", "type=\"fixed\"").replace("type=\"prismatic\"", "type=\"fixed\"");
+            Ok((bad, fixed))
+        }), Of("free: []"), &["no degrees of freedom", "root.free"]),
+        // Deep flow nesting is refused at once (libyaml is quadratic in it).
+        custom(Posture, "deep flow nesting", Edit::Custom(|p, u| {
+            let deep = format!("extra: {}\ndescription: >-", "[".repeat(200_000));
+            Ok((edit(p, "description: >-", &deep)?, u.to_string()))
+        }), Of("extra:"), &["nest", "close the brackets"])
+            .and(Extra::Within(Duration::from_secs(1))),
+        // Old Mac line endings: the line index counts lines as the YAML parser does.
+        custom(Posture, "old Mac line endings", Edit::Custom(|p, u| {
+            Ok((edit(p, "  hip:           {", "  hipp:          {")?.replace('\n', "\r"), u.to_string()))
+        }), OfBase("  hip:           {"), &["`hipp`"]),
+        custom(Posture, "several documents", Edit::Custom(|p, u| Ok((format!("{p}---\nschema: 1\n"), u.to_string()))),
+            AfterBase, &["more than one document", "`---`"]),
+        row(Urdf, "XML that is not well formed", "<child link=\"torso\"/>", "<child link=\"torso\">", Of("</joint>"), &["not well-formed", "closed"])
+            .and(Extra::Column),
+    ]);
+    rows
 }
 
 /// `text` with the first `from` replaced by `to` (which must be there: the test data must not drift).
-fn edit(text: &str, from: &str, to: &str) -> String {
-    assert!(text.contains(from), "test data changed: `{from}` not found");
-    text.replacen(from, to, 1)
+fn edit(text: &str, from: &str, to: &str) -> Result<String, String> {
+    if !text.contains(from) {
+        return Err(format!("test data changed: `{from}` not found"));
+    }
+    Ok(text.replacen(from, to, 1))
 }
 
 /// 1-based line of the `nth` (0-based) line containing `needle`.
-fn line_of_nth(text: &str, needle: &str, nth: usize) -> usize {
+fn line_of_nth(text: &str, needle: &str, nth: usize) -> Result<usize, String> {
     text.lines()
         .enumerate()
         .filter(|(_, l)| l.contains(needle))
         .nth(nth)
-        .unwrap_or_else(|| panic!("`{needle}` not in the text"))
-        .0
-        + 1
+        .map(|(i, _)| i + 1)
+        .ok_or_else(|| format!("`{needle}` not in the text"))
 }
 
-fn line_of(text: &str, needle: &str) -> usize {
+fn line_of(text: &str, needle: &str) -> Result<usize, String> {
     line_of_nth(text, needle, 0)
 }
 
-/// Loads and expects a rejection that keeps the contract (file, line, hint), at `file` (suffix) and `line`,
-/// whose message and hint together mention every one of `words`.
-fn rejects(posture: &str, urdf: &str, file: &str, line: usize, words: &[&str]) -> LoadError {
+/// Loads the row's input and checks that it is rejected keeping the contract (file, line, hint), in the
+/// row's file at the row's line, with every one of its words and extras; all that is wrong, when anything.
+fn check(row: &Row, base_posture: &str, base_urdf: &str) -> Result<(), String> {
+    let (posture, urdf) = match &row.edit {
+        Edit::Replace(from, to) => match row.file {
+            File::Posture => (edit(base_posture, from, to)?, base_urdf.to_string()),
+            File::Urdf => (base_posture.to_string(), edit(base_urdf, from, to)?),
+        },
+        Edit::Custom(f) => f(base_posture, base_urdf)?,
+    };
+    let (file, text, base) = match row.file {
+        File::Posture => (POSTURE, &posture, base_posture),
+        File::Urdf => (URDF_FILE, &urdf, base_urdf),
+    };
+    let line = match row.line {
+        Line::Of(needle) => line_of(text, needle)?,
+        Line::Nth(needle, n) => line_of_nth(text, needle, n)?,
+        Line::Above(needle) => line_of(text, needle)? - 1,
+        Line::OfBase(needle) => line_of(base, needle)?,
+        Line::AfterBase => base.lines().count() + 1,
+        Line::At(line) => line,
+    };
     let c = Case {
         posture_path: PathBuf::from(POSTURE),
-        posture: posture.to_string(),
-        urdf: urdf.to_string(),
+        posture,
+        urdf,
     };
-    let e = match run(&c) {
+    let t = Instant::now();
+    let outcome = run(&c);
+    let took = t.elapsed();
+    let e = match outcome {
         Outcome::Rejected(e) => e,
-        Outcome::Loaded => panic!("loaded, but should have been rejected:\n{}", describe(&c)),
-        Outcome::Panicked(p) => panic!("panicked: {p}\n{}", describe(&c)),
+        Outcome::Loaded => {
+            return Err(format!(
+                "loaded, but should have been rejected:\n{}",
+                describe(&c)
+            ))
+        }
+        Outcome::Panicked(p) => return Err(format!("panicked: {p}\n{}", describe(&c))),
     };
     let shown = e.to_string();
+    let mut wrong = Vec::new();
     if let Some(v) = contract_violation(&c, &e) {
-        panic!("the error {v}");
+        wrong.push(format!("the error {v}"));
     }
+    if !e.location.file.to_string_lossy().ends_with(file) {
+        wrong.push(format!("wrong file (not …{file})"));
+    }
+    if e.location.line != Some(line) {
+        wrong.push(format!("wrong line {:?} (not {line})", e.location.line));
+    }
+    for w in &row.words {
+        if !shown.contains(w) {
+            wrong.push(format!("{w:?} not in it"));
+        }
+    }
+    for x in &row.extra {
+        match *x {
+            Extra::MessageHas(w) if !e.message.contains(w) => {
+                wrong.push(format!("{w:?} not in the message proper"))
+            }
+            Extra::Column if e.location.column.is_none() => wrong.push("no column".into()),
+            Extra::Within(limit) if took >= limit => {
+                wrong.push(format!("took {took:?} (limit {limit:?})"))
+            }
+            _ => {}
+        }
+    }
+    if wrong.is_empty() {
+        Ok(())
+    } else {
+        Err(format!("{}: {shown}", wrong.join("; ")))
+    }
+}
+
+/// Every failing row of `rows`: its name and what is wrong.
+fn failures(rows: &[Row]) -> Vec<String> {
+    let (p, u) = (read(POSTURE), read(BRANCHED_URDF));
+    rows.iter()
+        .filter_map(|row| {
+            check(row, &p, &u)
+                .err()
+                .map(|why| format!("{}: {why}", row.name))
+        })
+        .collect()
+}
+
+#[test]
+fn targeted_rejections() {
+    let rows = rows();
+    let mut names = HashSet::new();
+    for r in &rows {
+        assert!(names.insert(&r.name), "two rows are called `{}`", r.name);
+    }
+    let failed = failures(&rows);
     assert!(
-        e.location.file.to_string_lossy().ends_with(file),
-        "wrong file: {shown}"
-    );
-    assert_eq!(e.location.line, Some(line), "wrong line: {shown}");
-    for w in words {
-        assert!(shown.contains(w), "`{w}` not in: {shown}");
-    }
-    e
-}
-
-const URDF_FILE: &str = "branched.urdf";
-
-#[test]
-fn unknown_key_typo() {
-    let (p, u) = base();
-    let bad = edit(&p, "  pitch_deg: -7.0", "  pitch_dg: -7.0");
-    let e = rejects(
-        &bad,
-        &u,
-        POSTURE,
-        line_of(&bad, "pitch_dg"),
-        &["pitch_dg", "case-sensitive"],
-    );
-    assert!(
-        e.message.contains("`pitch_deg`"),
-        "the valid keys are listed: {e}"
-    );
-    // In a flow mapping.
-    let bad = edit(&p, "{ stiffness: 4.13e2", "{ stifness: 4.13e2");
-    rejects(
-        &bad,
-        &u,
-        POSTURE,
-        line_of(&bad, "stifness"),
-        &["stifness", "case-sensitive"],
+        failed.is_empty(),
+        "{} of {} rows failed:\n{}",
+        failed.len(),
+        rows.len(),
+        failed.join("\n")
     );
 }
 
+/// The table cannot pass by accident: wrong expectations, inputs that load and edits whose text is gone each
+/// fail, every one is reported, and by its row's name.
 #[test]
-fn missing_spring() {
-    let (p, u) = base();
-    let bad = edit(
-        &p,
-        "  neck:          { stiffness: 4.13e2, damping: 7.3 }\n",
-        "",
-    );
-    rejects(
-        &bad,
-        &u,
-        POSTURE,
-        line_of(&bad, "joints:"),
-        &["`neck`", "stiffness"],
-    );
-}
-
-#[test]
-fn unknown_joint_names_list_the_valid_ones() {
-    let (p, u) = base();
-    let bad = edit(&p, "  hip:           {", "  hipp:          {");
-    rejects(
-        &bad,
-        &u,
-        POSTURE,
-        line_of(&bad, "hipp"),
-        &["`hipp`", "movable joints", "`hip`"],
-    );
-    let bad = edit(&p, "  neck: -9.0", "  nek: -9.0");
-    rejects(
-        &bad,
-        &u,
-        POSTURE,
-        line_of(&bad, "nek:"),
-        &["`nek`", "`neck`"],
-    );
-    // A fixed joint has no coordinate.
-    let bad = edit(&p, "  hip: 5.0", "  pad_mount: 5.0");
-    rejects(
-        &bad,
-        &u,
-        POSTURE,
-        line_of(&bad, "pad_mount"),
-        &["fixed", "`hip`"],
-    );
-}
-
-#[test]
-fn unknown_link_names_list_the_valid_ones() {
-    let (p, u) = base();
-    let bad = edit(&p, "head:   { link: head,", "head:   { link: hed,");
-    rejects(
-        &bad,
-        &u,
-        POSTURE,
-        line_of(&bad, "link: hed"),
-        &["`hed`", "links:", "`head`"],
-    );
-    let bad = edit(&p, "a: { link: viscera,", "a: { link: visceral,");
-    rejects(
-        &bad,
-        &u,
-        POSTURE,
-        line_of(&bad, "visceral"),
-        &["`visceral`", "`viscera`"],
-    );
-    let bad = edit(&p, "  link: pelvis\n", "  link: torso\n");
-    rejects(
-        &bad,
-        &u,
-        POSTURE,
-        line_of(&bad, "  link: torso"),
-        &["root", "`pelvis`"],
-    );
-}
-
-#[test]
-fn unknown_support_names_list_the_valid_ones() {
-    let (p, u) = base();
-    let bad = edit(&p, "b: { support: backrest }", "b: { support: backrst }");
-    rejects(
-        &bad,
-        &u,
-        POSTURE,
-        line_of(&bad, "backrst"),
-        &["`backrst`", "supports:", "`backrest`"],
-    );
-}
-
-#[test]
-fn unknown_channel_names_list_the_valid_ones() {
-    let (p, u) = base();
-    let bad = edit(&p, "floor:    { input: floor,", "floor:    { input: flor,");
-    rejects(
-        &bad,
-        &u,
-        POSTURE,
-        line_of(&bad, "input: flor"),
-        &["`flor`", "channels:", "`floor`"],
-    );
-    // A declared channel that moves nothing.
-    let bad = edit(&p, "  floor: [z]\n", "  floor: [z]\n  wheel: [x]\n");
-    rejects(
-        &bad,
-        &u,
-        POSTURE,
-        line_of(&bad, "wheel:"),
-        &["`wheel`", "input:"],
-    );
-}
-
-#[test]
-fn non_positive_stiffness() {
-    let (p, u) = base();
-    for v in ["0", "-2.21e4", "0.0"] {
-        let bad = edit(&p, "stiffness: 2.21e4", &format!("stiffness: {v}"));
-        rejects(
-            &bad,
-            &u,
-            POSTURE,
-            line_of(&bad, "viscera_slide: {"),
-            &["stiffness", "> 0", "N/m"],
-        );
-    }
-    let bad = edit(&p, "normal: { stiffness: 3.3e4", "normal: { stiffness: -1");
-    rejects(
-        &bad,
-        &u,
-        POSTURE,
-        line_of(&bad, "stiffness: -1"),
-        &["couplings.2.normal", "> 0"],
-    );
-}
-
-#[test]
-fn negative_damping() {
-    let (p, u) = base();
-    let bad = edit(&p, "damping: 23.7", "damping: -23.7");
-    rejects(
-        &bad,
-        &u,
-        POSTURE,
-        line_of(&bad, "damping: -23.7"),
-        &["damping", "≥ 0", "N·s/m"],
-    );
-}
-
-#[test]
-fn non_finite_and_huge_numbers() {
-    let (p, u) = base();
-    let cases = [
-        (
-            "gravity: 9.80665",
-            "gravity: .nan",
-            "gravity:",
-            "plain number",
+fn wrong_rows_fail_and_are_named() {
+    use File::*;
+    use Line::*;
+    let schema_2 = "schema: 2\n";
+    let rows = vec![
+        row(
+            Posture,
+            "wrong line",
+            "schema: 1\n",
+            schema_2,
+            At(2),
+            &["schema"],
         ),
-        ("  neck: -9.0", "  neck: .inf", "neck: .inf", "plain number"),
-        (
-            "position: [0.03,",
-            "position: [.nan,",
-            "position:",
-            "plain number",
+        row(
+            Posture,
+            "wrong word",
+            "schema: 1\n",
+            schema_2,
+            At(1),
+            &["no such word"],
         ),
-        (
-            "origin: [0.45, 0.0, -0.42]",
-            "origin: [0.45, -.inf, -0.42]",
-            "-.inf",
-            "plain number",
+        custom(
+            Urdf,
+            "wrong file",
+            Edit::Custom(|p, u| Ok((edit(p, "schema: 1\n", "schema: 2\n")?, u.to_string()))),
+            At(1),
+            &[],
         ),
-        (
-            "stiffness: 1.37e3",
-            "stiffness: .inf",
-            "lumbar:        {",
-            "N·m/rad",
-        ),
-        ("damping: 7.3", "damping: .nan", "neck:  ", "N·s/m"),
-        (
-            "pitch_deg: 72.0",
-            "pitch_deg: 1e308",
-            "pitch_deg: 1e308",
-            "units",
-        ),
-        (
-            "point: [0.0, 0.0, 0.1]",
-            "point: [0.0, 0.0, 1e300]",
-            "1e300",
-            "units",
-        ),
-        (
-            "viscera_slide: 0.004",
-            "viscera_slide: 1e9",
-            "viscera_slide: 1e9",
-            "units",
-        ),
+        row(Posture, "loads", "schema: 1\n", "schema: 1\n", At(1), &[]),
+        row(Posture, "edit not found", "no such text", "", At(1), &[]),
+        row(
+            Posture,
+            "wrong message",
+            "  pitch_deg: -7.0",
+            "  pitch_dg: -7.0",
+            Of("pitch_dg"),
+            &[],
+        )
+        .and(Extra::MessageHas("no such word")),
+        row(Posture, "too slow", "schema: 1\n", schema_2, At(1), &[])
+            .and(Extra::Within(Duration::ZERO)),
     ];
-    for (from, to, line, hint) in cases {
-        let bad = edit(&p, from, to);
-        rejects(&bad, &u, POSTURE, line_of(&bad, line), &[hint]);
+    let failed = failures(&rows);
+    assert_eq!(failed.len(), rows.len(), "{failed:#?}");
+    for (r, f) in rows.iter().zip(&failed) {
+        assert!(f.starts_with(&format!("{}: ", r.name)), "{f}");
     }
-    let cases = [
-        (
-            "<mass value=\"4.6\"/>",
-            "<mass value=\"nan\"/>",
-            "value=\"nan\"",
-            "not finite",
-        ),
-        // This one made the equilibrium solve spin forever (NaN inertia): fuzz-corpus/001.
-        (
-            "<origin xyz=\"0.018 0 0.092\" rpy=\"0 0 0\"/>",
-            "<origin xyz=\"0.018 0 0.092\" rpy=\"infinity 0 0\"/>",
-            "infinity",
-            "not finite",
-        ),
-        (
-            "iyy=\"0.943\"",
-            "iyy=\"1e308\"",
-            "1e308",
-            "implausibly large",
-        ),
-        (
-            "<axis xyz=\"0 1 0\"/>",
-            "<axis xyz=\"0 1 inf\"/>",
-            "inf\"",
-            "not finite",
-        ),
-        (
-            "<box size=\"0.20 0.32 0.14\"/>",
-            "<box size=\"0.20 0.32\"/>",
-            "0.20 0.32\"",
-            "3 number",
-        ),
-        (
-            "<mass value=\"6.1\"/>",
-            "<mass value=\"6,1\"/>",
-            "6,1",
-            "not a number",
-        ),
-    ];
-    for (from, to, line, word) in cases {
-        let bad = edit(&u, from, to);
-        rejects(
-            &p,
-            &bad,
-            URDF_FILE,
-            line_of(&bad, line),
-            &[word, "plain decimal"],
-        );
-    }
-}
-
-#[test]
-fn duplicate_names() {
-    let (p, u) = base();
-    let bad = edit(&u, "<link name=\"head\">", "<link name=\"torso\">");
-    let second = line_of_nth(&bad, "<link name=\"torso\">", 1);
-    rejects(
-        &p,
-        &bad,
-        URDF_FILE,
-        second,
-        &["duplicate link", "`torso`", "unique"],
-    );
-    let bad = edit(&u, "<joint name=\"neck\"", "<joint name=\"lumbar\"");
-    let second = line_of_nth(&bad, "<joint name=\"lumbar\"", 1);
-    rejects(
-        &p,
-        &bad,
-        URDF_FILE,
-        second,
-        &["`lumbar`", "duplicate joint", "unique"],
-    );
-    let bad = edit(&p, "  - name: back\n", "  - name: ischial\n");
-    let second = line_of_nth(&bad, "name: ischial", 1);
-    rejects(
-        &bad,
-        &u,
-        POSTURE,
-        second,
-        &["duplicate coupling", "`ischial`", "unique"],
-    );
-    let bad = edit(&p, "  neck:          {", "  lumbar:        {");
-    let second = line_of_nth(&bad, "  lumbar:        {", 1);
-    rejects(&bad, &u, POSTURE, second, &["duplicate", "lumbar", "once"]);
-}
-
-#[test]
-fn dangling_child_link() {
-    let (p, u) = base();
-    let bad = edit(&u, "<child link=\"head\"/>", "<child link=\"nowhere\"/>");
-    rejects(
-        &p,
-        &bad,
-        URDF_FILE,
-        line_of(&bad, "<joint name=\"neck\""),
-        &["`nowhere`", "does not exist", "`head`"],
-    );
-    let bad = edit(&u, "<parent link=\"thigh\"/>", "<parent link=\"thighs\"/>");
-    rejects(
-        &p,
-        &bad,
-        URDF_FILE,
-        line_of(&bad, "<joint name=\"pad_mount\""),
-        &["`thighs`", "`thigh`"],
-    );
-}
-
-#[test]
-fn loops_and_disconnected_trees() {
-    let (p, u) = base();
-    // lumbar: head -> torso, neck: torso -> head: a loop beside the root.
-    let bad = edit(
-        &u,
-        "<parent link=\"pelvis\"/>\n    <child link=\"torso\"/>",
-        "<parent link=\"head\"/>\n    <child link=\"torso\"/>",
-    );
-    rejects(
-        &p,
-        &bad,
-        URDF_FILE,
-        line_of(&bad, "<link name=\"torso\">"),
-        &["closed loop", "tree"],
-    );
-    // Two parents.
-    let bad = edit(&u, "<child link=\"thigh_pad\"/>", "<child link=\"head\"/>");
-    rejects(
-        &p,
-        &bad,
-        URDF_FILE,
-        line_of(&bad, "<joint name=\"pad_mount\""),
-        &["already has a parent", "tree"],
-    );
-    // A link no joint reaches.
-    let bad = edit(
-        &u,
-        "<link name=\"thigh_pad\">",
-        "<link name=\"spare\"/>\n  <link name=\"thigh_pad\">",
-    );
-    rejects(
-        &p,
-        &bad,
-        URDF_FILE,
-        line_of(&bad, "spare"),
-        &["not connected", "`spare`"],
-    );
-}
-
-#[test]
-fn unknown_urdf_elements_and_attributes() {
-    let (p, u) = base();
-    let bad = edit(
-        &u,
-        "<link name=\"head\">\n",
-        "<link name=\"head\">\n    <sensor name=\"imu\"/>\n",
-    );
-    rejects(
-        &p,
-        &bad,
-        URDF_FILE,
-        line_of(&bad, "<sensor"),
-        &["<sensor>", "may contain", "`visual`"],
-    );
-    let bad = edit(&u, "<origin xyz=\"0 0 0.45\"", "<origin xzy=\"0 0 0.45\"");
-    rejects(
-        &p,
-        &bad,
-        URDF_FILE,
-        line_of(&bad, "xzy"),
-        &["`xzy`", "takes", "`xyz`"],
-    );
-    let bad = edit(&u, "<mass value=\"9.4\"/>", "<mass valeu=\"9.4\"/>");
-    rejects(
-        &p,
-        &bad,
-        URDF_FILE,
-        line_of(&bad, "valeu"),
-        &["`valeu`", "`value`"],
-    );
-    let bad = edit(&u, "    <mass value=\"9.4\"/>\n", "");
-    rejects(
-        &p,
-        &bad,
-        URDF_FILE,
-        line_of(&bad, "<origin xyz=\"0.009 0 0.187\"") - 1,
-        &["no <mass>", "needs"],
-    );
-    let bad = edit(&u, "    <child link=\"head\"/>\n", "");
-    rejects(
-        &p,
-        &bad,
-        URDF_FILE,
-        line_of(&bad, "<joint name=\"neck\""),
-        &["no <child>", "needs"],
-    );
-}
-
-#[test]
-fn out_of_plane_axes_and_origins() {
-    let (p, u) = base();
-    let bad = edit(&u, "<axis xyz=\"0 -1 0\"/>", "<axis xyz=\"1 0 0\"/>");
-    rejects(
-        &p,
-        &bad,
-        URDF_FILE,
-        line_of(&bad, "<joint name=\"neck\""),
-        &["`neck`", "sagittal", "0 1 0"],
-    );
-    let bad = edit(
-        &u,
-        "<axis xyz=\"0.6 0 0.8\"/>",
-        "<axis xyz=\"0.6 0.1 0.8\"/>",
-    );
-    rejects(
-        &p,
-        &bad,
-        URDF_FILE,
-        line_of(&bad, "<joint name=\"viscera_slide\""),
-        &["`viscera_slide`", "x–z plane"],
-    );
-    let bad = edit(&u, "rpy=\"0 0.1 0\"", "rpy=\"0.1 0.1 0\"");
-    rejects(
-        &p,
-        &bad,
-        URDF_FILE,
-        line_of(&bad, "<joint name=\"lumbar\""),
-        &["`lumbar`", "sagittal"],
-    );
-}
-
-#[test]
-fn unsupported_joint_types() {
-    let (p, u) = base();
-    for t in ["floating", "planar", "spherical"] {
-        let bad = edit(
-            &u,
-            "<joint name=\"neck\" type=\"revolute\">",
-            &format!("<joint name=\"neck\" type=\"{t}\">"),
-        );
-        rejects(
-            &p,
-            &bad,
-            URDF_FILE,
-            line_of(&bad, "<joint name=\"neck\""),
-            &["`neck`", "planar subset", "prismatic"],
-        );
-    }
-    let bad = edit(
-        &u,
-        "<joint name=\"neck\" type=\"revolute\">",
-        "<joint name=\"neck\" type=\"hinge\">",
-    );
-    rejects(
-        &p,
-        &bad,
-        URDF_FILE,
-        line_of(&bad, "<joint name=\"neck\""),
-        &["`hinge`", "prismatic"],
-    );
-}
-
-#[test]
-fn wrong_or_missing_schema_version() {
-    let (p, u) = base();
-    for v in ["2", "0", "1.5", "\"1\"", "one"] {
-        let bad = edit(&p, "schema: 1\n", &format!("schema: {v}\n"));
-        rejects(&bad, &u, POSTURE, 1, &["schema", "schema 1"]);
-    }
-    let bad = edit(&p, "schema: 1\n", "");
-    rejects(&bad, &u, POSTURE, 1, &["no `schema:`", "schema: 1"]);
-}
-
-#[test]
-fn other_rejections_keep_the_contract() {
-    let (p, u) = base();
-    // Nothing can move.
-    let mut bad = edit(&p, "  free: [x, z, pitch]", "  free: []");
-    for j in ["lumbar", "neck", "viscera_slide", "hip"] {
-        bad = bad
-            .lines()
-            .filter(|l| !l.trim_start().starts_with(&format!("{j}:")))
-            .map(|l| format!("{l}\n"))
-            .collect();
-    }
-    let fixed = u
-        .replace("type=\"revolute\"", "type=\"fixed\"")
-        .replace("type=\"prismatic\"", "type=\"fixed\"");
-    rejects(
-        &bad,
-        &fixed,
-        POSTURE,
-        line_of(&bad, "free: []"),
-        &["no degrees of freedom", "root.free"],
-    );
-    // Deep flow nesting is refused at once (libyaml is quadratic in it).
-    let bad = edit(
-        &p,
-        "description: >-",
-        &format!("extra: {}\ndescription: >-", "[".repeat(200_000)),
-    );
-    let t = Instant::now();
-    rejects(
-        &bad,
-        &u,
-        POSTURE,
-        line_of(&bad, "extra:"),
-        &["nest", "close the brackets"],
-    );
-    assert!(
-        t.elapsed() < Duration::from_secs(1),
-        "took {:?}",
-        t.elapsed()
-    );
-    // Old Mac line endings: the line index counts lines as the YAML parser does.
-    let bad = edit(&p, "  hip:           {", "  hipp:          {").replace('\n', "\r");
-    rejects(
-        &bad,
-        &u,
-        POSTURE,
-        line_of(&p, "  hip:           {"),
-        &["`hipp`"],
-    );
-    // Several documents.
-    let bad = format!("{p}---\nschema: 1\n");
-    rejects(
-        &bad,
-        &u,
-        POSTURE,
-        p.lines().count() + 1,
-        &["more than one document", "`---`"],
-    );
-    // XML that is not well formed.
-    let bad = edit(&u, "<child link=\"torso\"/>", "<child link=\"torso\">");
-    let e = rejects(
-        &p,
-        &bad,
-        URDF_FILE,
-        line_of(&bad, "</joint>"),
-        &["not well-formed", "closed"],
-    );
-    assert!(e.location.column.is_some());
 }

@@ -3,13 +3,13 @@
 //! differentiates them. Nothing is shared with the Rust code but the files.
 
 use seatdyn::mechanics::tangent::State;
-use seatdyn::mechanics::{ContactLaw, System, Tangent};
-use seatdyn::model::Model;
+use seatdyn::mechanics::{ContactLaw, Tangent};
 use serde_json::Value;
 
+use crate::common::{read, system, BRANCHED};
+
 fn reference() -> Value {
-    let text = std::fs::read_to_string("tests/data/branched_linear.json").unwrap();
-    serde_json::from_str(&text).unwrap()
+    serde_json::from_str(&read("tests/data/branched_linear.json")).unwrap()
 }
 
 fn matrix(v: &Value) -> Vec<Vec<f64>> {
@@ -34,10 +34,6 @@ fn vector(v: &Value) -> Vec<f64> {
         .collect()
 }
 
-fn system() -> System {
-    System::new(Model::load("tests/data/branched.yaml").unwrap()).unwrap()
-}
-
 /// Largest |a − b| relative to the largest |b| of the whole matrix.
 fn assert_close(name: &str, got: &nalgebra::DMatrix<f64>, want: &[Vec<f64>], sign: f64, tol: f64) {
     let scale = want
@@ -58,7 +54,7 @@ fn assert_close(name: &str, got: &nalgebra::DMatrix<f64>, want: &[Vec<f64>], sig
 
 fn check_state(key: &str) {
     let r = reference();
-    let sys = system();
+    let sys = system(BRANCHED);
     let st = &r[key];
     let q = vector(&st["q"]);
     let n = q.len();
@@ -116,7 +112,7 @@ fn linearisation_at_the_posture_matches_the_symbolic_lagrangian() {
 #[test]
 fn settled_equilibrium_matches_the_symbolic_solution() {
     let r = reference();
-    let sys = system();
+    let sys = system(BRANCHED);
     let want = vector(&r["equilibrium"]["q"]);
     for (i, w) in want.iter().enumerate() {
         assert!(

@@ -4,20 +4,14 @@
 use nalgebra::Complex;
 use seatdyn::analysis::{frequency_response, linearise, Method};
 use seatdyn::mechanics::tangent::State;
-use seatdyn::mechanics::{ContactLaw, Coordinates, Evaluation, InputMotion, System, Tangent};
-use seatdyn::model::Model;
+use seatdyn::mechanics::{ContactLaw, Coordinates, Evaluation, InputMotion, Tangent};
 
-fn load(path: &str) -> System {
-    System::new(Model::load(path).unwrap()).unwrap()
-}
-
-const EXAMPLE: &str = "postures/example-upright.yaml";
-const BRANCHED: &str = "tests/data/branched.yaml";
+use crate::common::{system, BRANCHED, EXAMPLE};
 
 #[test]
 fn at_low_frequency_the_body_moves_with_the_seat() {
     for path in [EXAMPLE, BRANCHED] {
-        let sys = load(path);
+        let sys = system(path);
         let lin = linearise(&sys);
         let frf = frequency_response(&sys.model, &lin, &[1e-3], &[0, 1], Method::Auto).unwrap();
         for s in &sys.model.sensors {
@@ -38,7 +32,7 @@ fn at_low_frequency_the_body_moves_with_the_seat() {
 #[test]
 fn apparent_masses_add_up_to_the_body_mass_at_low_frequency() {
     for path in [EXAMPLE, BRANCHED] {
-        let sys = load(path);
+        let sys = system(path);
         let lin = linearise(&sys);
         // 1e-4 Hz: the O(ω²) approach to the limit and the round-off of the 1/ω² input scaling are both
         // below 1e-6 of the mass there.
@@ -61,7 +55,7 @@ fn apparent_masses_add_up_to_the_body_mass_at_low_frequency() {
 fn each_low_frequency_apparent_mass_is_the_static_load_sensitivity_to_gravity() {
     // A quasi-static vertical acceleration a of all supports is gravity g + a: AM_p(0) = ∂F_p/∂g exactly,
     // which equals F_p/g to first order in the sag (the posture's elastic load sharing).
-    let sys = load(EXAMPLE);
+    let sys = system(EXAMPLE);
     let g = sys.model.gravity;
     let lin = linearise(&sys);
     let frf = frequency_response(&sys.model, &lin, &[1e-3], &[0], Method::Auto).unwrap();
@@ -93,7 +87,7 @@ fn each_low_frequency_apparent_mass_is_the_static_load_sensitivity_to_gravity() 
 
 #[test]
 fn the_body_is_passive_the_seat_impedance_has_a_non_negative_real_part() {
-    let sys = load(EXAMPLE);
+    let sys = system(EXAMPLE);
     let lin = linearise(&sys);
     let freqs: Vec<f64> = (1..=400).map(|i| 0.1 * i as f64).collect();
     let frf = frequency_response(&sys.model, &lin, &freqs, &[0, 1], Method::Auto).unwrap();
@@ -113,7 +107,7 @@ fn the_body_is_passive_the_seat_impedance_has_a_non_negative_real_part() {
 
 #[test]
 fn modal_and_direct_evaluations_agree() {
-    let sys = load(BRANCHED);
+    let sys = system(BRANCHED);
     let lin = linearise(&sys);
     let freqs: Vec<f64> = (1..=120).map(|i| 0.25 * i as f64).collect();
     let inputs: Vec<usize> = (0..sys.model.inputs.len()).collect();
@@ -137,7 +131,7 @@ fn modal_and_direct_evaluations_agree() {
 #[test]
 fn the_exact_tangent_matches_central_differences_in_motion() {
     // A moving state (velocities, accelerations, input motion): Coriolis and damper terms are differentiated too.
-    let sys = load(BRANCHED);
+    let sys = system(BRANCHED);
     let n = sys.model.ndof();
     let m = sys.model.inputs.len();
     let wave = |k: usize, a: f64| {

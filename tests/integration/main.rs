@@ -1,6 +1,8 @@
 //! The one integration-test crate (each test binary links the whole dependency tree, so there is one).
 //! Each module checks one layer against independent truth.
 
+mod common;
+
 mod batches;
 mod closed_form;
 mod compare;

@@ -4,7 +4,8 @@
 use nalgebra::Complex;
 use seatdyn::analysis::{frequency_response, linearise, modes, Method};
 use seatdyn::mechanics::System;
-use seatdyn::model::Model;
+
+use crate::common::{body, system};
 
 pub const POSTURES: [&str; 9] = [
     "erect-no-backrest",
@@ -19,9 +20,7 @@ pub const POSTURES: [&str; 9] = [
 ];
 
 fn load(name: &str) -> System {
-    let path = format!("postures/{name}.yaml");
-    System::new(Model::load(&path).unwrap_or_else(|e| panic!("{e}")))
-        .unwrap_or_else(|e| panic!("{path}: {e}"))
+    system(format!("postures/{name}.yaml"))
 }
 
 fn total_mass(sys: &System) -> f64 {
@@ -160,12 +159,7 @@ fn the_head_sits_where_a_seated_person_s_head_is() {
     let sys = load("normal-no-backrest");
     let u = vec![0.0; sys.model.inputs.len()];
     let place = sys.placement(&sys.model.posture, &u);
-    let head = sys
-        .model
-        .bodies
-        .iter()
-        .position(|b| b.name == "head")
-        .unwrap();
+    let head = body(&sys.model, "head");
     let h = &place.bodies[head];
     let com = sys.model.bodies[head].com;
     let z = h.z + h.pitch.cos() * com[1] - h.pitch.sin() * com[0];

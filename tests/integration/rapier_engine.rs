@@ -4,43 +4,22 @@
 //! in --release; kept in the history of this file, commit aecc26c, rather than as an ignored test).
 
 use std::f64::consts::PI;
-use std::path::Path;
 
 use nalgebra::Complex;
 use seatdyn::analysis::rapier_engine::{simulate_rapier, RapierError};
 use seatdyn::analysis::trajectory::Trajectory;
 use seatdyn::analysis::{frequency_response, linearise, Method};
 use seatdyn::mechanics::System;
-use seatdyn::model::Model;
+
+use crate::common::{sensor as sensor_index, system, two_mass, EXAMPLE};
 
 type C = Complex<f64>;
 
 /// Seat acceleration amplitude (m/s²): small, so the response stays linear.
 const ACCEL: f64 = 0.05;
 
-const TWO_MASS_URDF: &str = r#"<robot name="two">
-  <link name="pelvis"><inertial><mass value="31.1"/><inertia ixx="1" iyy="0.8" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
-  <link name="torso"><inertial><origin xyz="0.03 0 0.2"/><mass value="24.3"/><inertia ixx="1" iyy="0.9" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
-  <joint name="spine" type="prismatic"><parent link="pelvis"/><child link="torso"/><origin xyz="0 0 0.15"/><axis xyz="0 0 1"/></joint>
-</robot>"#;
-
-/// Pelvis on a cushion (a coupling: an external force in rapier), torso on a prismatic spine spring (a
-/// force-based joint motor in rapier).
-const TWO_MASS_POSTURE: &str = "schema: 1\nname: two-dof\nmodel: two.urdf\nroot: { link: pelvis, position: [0, 0, 0.1], free: [z] }\njoints:\n  spine: { stiffness: 3.7e4, damping: 410.0 }\nsupports:\n  seat_pan: { input: seat }\ncouplings:\n  - name: cushion\n    a: { link: pelvis }\n    b: { support: seat_pan }\n    normal: { stiffness: 4.29e4, damping: 721.0 }\ninputs:\n  seat: [z]\nsensors:\n  pelvis: { link: pelvis }\n  torso: { link: torso, point: [0.03, 0, 0.2] }\npreload: hold\n";
-
-fn two_mass() -> System {
-    let model = Model::from_texts(
-        Path::new("inline/posture.yaml"),
-        TWO_MASS_POSTURE,
-        TWO_MASS_URDF,
-    )
-    .unwrap();
-    System::new(model).unwrap()
-}
-
 fn upright() -> System {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("postures/example-upright.yaml");
-    System::new(Model::load(path).unwrap()).unwrap()
+    system(EXAMPLE)
 }
 
 /// A sine seat acceleration `ACCEL sin ωt` on input `input` (displacement and velocity consistent with it).
@@ -105,7 +84,7 @@ fn compare(
 ) -> Result<Vec<Row>, RapierError> {
     let model = &sys.model;
     let input = model.find_input("seat:z").unwrap();
-    let s = model.sensors.iter().position(|s| s.name == sensor).unwrap();
+    let s = sensor_index(model, sensor);
     let lin = linearise(sys);
     let frf = frequency_response(model, &lin, freqs, &[input], Method::Auto).unwrap();
     let t = frf.find("seat:z", &format!("T_{sensor}_z")).unwrap();

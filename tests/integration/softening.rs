@@ -3,10 +3,8 @@
 //! softening buttock spring lowers the resonance at the higher magnitude.
 
 use seatdyn::validation::softening::{magnitude_softening, SofteningTest};
-use seatdyn::mechanics::System;
-use seatdyn::model::Model;
 
-const EXAMPLE: &str = "postures/example-upright.yaml";
+use crate::common::{edited_example, read, system, EXAMPLE};
 
 fn quick() -> SofteningTest {
     SofteningTest {
@@ -17,7 +15,7 @@ fn quick() -> SofteningTest {
 
 #[test]
 fn a_body_without_a_softening_law_does_not_soften_and_the_check_says_so() {
-    let sys = System::new(Model::load(EXAMPLE).unwrap()).unwrap();
+    let sys = system(EXAMPLE);
     let r = magnitude_softening(&sys, &quick());
     assert!(r.applicable);
     assert!(
@@ -34,23 +32,17 @@ fn a_cubic_softening_seat_contact_lowers_the_resonance_at_high_magnitude() {
     // k3 = −k/(3 δ*²) puts the force maximum at δ* = 20 mm compression, far from the static compression,
     // so the body never collapses; the effective stiffness falls as the tissue deflection grows.
     let tmp = tempfile::tempdir().unwrap();
-    let text = std::fs::read_to_string(EXAMPLE)
-        .unwrap()
-        .replace(
-            "../models/",
-            &format!("{}/models/", env!("CARGO_MANIFEST_DIR")),
-        )
-        .replace(
-            "normal: { stiffness: 4.29e4, damping: 721.0 }",
-            &format!(
-                "normal: {{ stiffness: 4.29e4, damping: 721.0, cubic: {} }}",
-                -4.29e4 / (3.0 * 0.02f64.powi(2))
-            ),
-        );
-    assert_eq!(text.matches("cubic").count(), 2);
-    let path = tmp.path().join("soft.yaml");
-    std::fs::write(&path, text).unwrap();
-    let sys = System::new(Model::load(&path).unwrap()).unwrap();
+    let cubic = format!(
+        "normal: {{ stiffness: 4.29e4, damping: 721.0, cubic: {} }}",
+        -4.29e4 / (3.0 * 0.02f64.powi(2))
+    );
+    let path = edited_example(
+        tmp.path(),
+        "soft.yaml",
+        &[("normal: { stiffness: 4.29e4, damping: 721.0 }", &cubic)],
+    );
+    assert_eq!(read(&path).matches("cubic").count(), 2);
+    let sys = system(&path);
     let r = magnitude_softening(&sys, &quick());
     eprintln!(
         "cubic buttock spring: shift {:+.3} Hz; {}",

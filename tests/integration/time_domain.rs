@@ -9,11 +9,8 @@ use seatdyn::analysis::integrator::{simulate, SimulationOptions};
 use seatdyn::analysis::trajectory::Trajectory;
 use seatdyn::analysis::{frequency_response, linearise, Method};
 use seatdyn::mechanics::{ContactLaw, System};
-use seatdyn::model::Model;
 
-fn load(path: &str) -> System {
-    System::new(Model::load(path).unwrap()).unwrap()
-}
+use crate::common::{inline_system, sensor, system, EXAMPLE};
 
 /// A sine of acceleration amplitude `amp` at `f` Hz on input `k`, started smoothly: the displacement is
 /// w(t)·(−amp/ω²) sin ωt with a C² ramp w over `ramp` s, differentiated exactly.
@@ -71,7 +68,7 @@ fn phasor(
 
 #[test]
 fn sine_steady_state_matches_the_linear_frf() {
-    let sys = load("postures/example-upright.yaml");
+    let sys = system(EXAMPLE);
     let lin = linearise(&sys);
     let amp = 0.05; // small: the linear regime
     for f in [2.0, 4.5, 8.0] {
@@ -83,12 +80,7 @@ fn sine_steady_state_matches_the_linear_frf() {
             ..Default::default()
         };
         let traj = simulate(&sys, &sine(0, f, amp, 0.5), &opts, &mut |_| {}).unwrap();
-        let head = sys
-            .model
-            .sensors
-            .iter()
-            .position(|s| s.name == "head")
-            .unwrap();
+        let head = sensor(&sys.model, "head");
         // The input acceleration is amp·sin ωt = Re(−j·amp e^{jωt}).
         let input = Complex::new(0.0, -amp);
         let t = phasor(&traj, f, 3.0, |s| s.sensor_accelerations[head][1]) / input;
@@ -121,7 +113,7 @@ fn sine_steady_state_matches_the_linear_frf() {
 #[test]
 fn the_integrator_is_second_order_accurate() {
     // Error of the head acceleration at t = 1 s against a fine reference, for dt, dt/2, dt/4.
-    let sys = load("postures/example-upright.yaml");
+    let sys = system(EXAMPLE);
     let run = |dt: f64| {
         let opts = SimulationOptions {
             duration: 1.0,
@@ -157,8 +149,7 @@ const OSCILLATOR_URDF: &str = r#"<robot name="osc">
 
 fn oscillator(damping: f64) -> System {
     let posture = format!("schema: 1\nname: osc\nmodel: o.urdf\nroot: {{ link: pelvis, position: [0, 0, 0.1], free: [x, z, pitch] }}\npose: {{ lumbar: 10 }}\njoints:\n  lumbar: {{ stiffness: 900.0, damping: {damping} }}\nsupports:\n  seat_pan: {{ input: seat }}\ncouplings:\n  - name: front\n    a: {{ link: pelvis, point: [0.08, 0, -0.08] }}\n    b: {{ support: seat_pan }}\n    normal: {{ stiffness: 3.0e4, damping: {c} }}\n    shear: {{ stiffness: 1.0e4, damping: {c} }}\n  - name: back\n    a: {{ link: pelvis, point: [-0.08, 0, -0.08] }}\n    b: {{ support: seat_pan }}\n    normal: {{ stiffness: 3.0e4, damping: {c} }}\ninputs:\n  seat: [z]\nsensors:\n  torso: {{ link: torso }}\npreload: hold\n", c = 20.0 * damping);
-    let model = Model::from_texts(Path::new("inline/o.yaml"), &posture, OSCILLATOR_URDF).unwrap();
-    System::new(model).unwrap()
+    inline_system(&posture, OSCILLATOR_URDF)
 }
 
 /// Free vibration from a displaced state: `simulate` starts at equilibrium, so kick it with a pulse.
@@ -220,7 +211,7 @@ fn an_undamped_body_conserves_energy_and_a_damped_one_loses_what_its_dampers_dis
 
 #[test]
 fn under_more_than_one_g_the_seat_lets_go_and_never_pulls() {
-    let sys = load("postures/example-upright.yaml");
+    let sys = system(EXAMPLE);
     let opts = SimulationOptions {
         duration: 3.0,
         dt: 1.0 / 2000.0,
@@ -255,7 +246,7 @@ fn under_more_than_one_g_the_seat_lets_go_and_never_pulls() {
 #[test]
 fn under_random_input_the_h1_estimate_of_a_linear_body_converges_to_its_frf() {
     use seatdyn::analysis::excitation::Excitations;
-    let sys = load("postures/example-upright.yaml");
+    let sys = system(EXAMPLE);
     let exc = Excitations::parse(
         &["seat:z=random(band=1:20,rms=0.3,seed=7)".to_string()],
         &sys.model,
@@ -306,7 +297,7 @@ fn under_random_input_the_h1_estimate_of_a_linear_body_converges_to_its_frf() {
 
 #[test]
 fn error_controlled_stepping_keeps_the_steady_state_on_the_frf() {
-    let sys = load("postures/example-upright.yaml");
+    let sys = system(EXAMPLE);
     let lin = linearise(&sys);
     let (f, amp) = (4.5, 0.05);
     let frf = frequency_response(&sys.model, &lin, &[f], &[0], Method::Auto).unwrap();
@@ -325,12 +316,7 @@ fn error_controlled_stepping_keeps_the_steady_state_on_the_frf() {
             .all(|w| ((w[1].t - w[0].t) - 1.0 / 200.0).abs() < 1e-9),
         "uniform outputs"
     );
-    let head = sys
-        .model
-        .sensors
-        .iter()
-        .position(|s| s.name == "head")
-        .unwrap();
+    let head = sensor(&sys.model, "head");
     let t = phasor(&traj, f, 3.0, |s| s.sensor_accelerations[head][1]) / Complex::new(0.0, -amp);
     let want = frf.find("seat:z", "T_head_z").unwrap()[0];
     let (mag, phase) = (
@@ -348,7 +334,7 @@ fn error_controlled_stepping_keeps_the_steady_state_on_the_frf() {
 /// contact). Newton could cycle on that kink at t = 35.5 s and stop the run; such a step is now split.
 #[test]
 fn a_contact_event_inside_a_step_does_not_stop_a_long_run() {
-    let sys = load("postures/normal-no-backrest.yaml");
+    let sys = system("postures/normal-no-backrest.yaml");
     let traj = random_seat_z(&sys, 2.0, 40.0, 25).unwrap();
     assert_eq!(traj.samples.len(), 401);
 }
@@ -358,7 +344,7 @@ fn a_contact_event_inside_a_step_does_not_stop_a_long_run() {
 /// at any step size. The shear now fades with the normal force (the friction limit in mechanics/forces.rs).
 #[test]
 fn contact_shear_fades_with_the_normal_force_so_every_step_has_a_solution() {
-    let sys = load("tests/data/occupant-literature-start.yaml");
+    let sys = system("tests/data/occupant-literature-start.yaml");
     random_seat_z(&sys, 2.0, 62.0, 50).unwrap();
 }
 

@@ -2,17 +2,12 @@
 //! posture, and the exit status of the command when a check fails.
 
 use std::f64::consts::PI;
-use std::path::Path;
 use std::process::Command;
 
 use seatdyn::analysis::eigen::C64;
 use seatdyn::validation::checks::{fit_1dof, grid, validate_posture, validate_postures};
-use seatdyn::mechanics::System;
-use seatdyn::model::Model;
 
-fn example() -> std::path::PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("postures/example-upright.yaml")
-}
+use crate::common::{edited_example, system, EXAMPLE};
 
 #[test]
 fn the_1dof_fit_recovers_a_synthetic_1dof_apparent_mass() {
@@ -38,7 +33,7 @@ fn the_1dof_fit_recovers_a_synthetic_1dof_apparent_mass() {
 
 #[test]
 fn every_check_on_the_example_posture_has_a_finite_value() {
-    let sys = System::new(Model::load(example()).unwrap()).unwrap();
+    let sys = system(EXAMPLE);
     let r = validate_posture(&sys);
     let ids: Vec<&str> = r.iter().map(|c| c.id.as_str()).collect();
     assert_eq!(
@@ -71,17 +66,12 @@ fn every_check_on_the_example_posture_has_a_finite_value() {
 #[test]
 fn a_failing_check_makes_validate_exit_1() {
     // The example with seat tissue 1000 times stiffer: the apparent-mass resonance leaves 4–6 Hz.
-    let text = std::fs::read_to_string(example()).unwrap();
-    let urdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("models/example-seated-5seg.urdf");
-    let text = text
-        .replace(
-            "model: ../models/example-seated-5seg.urdf",
-            &format!("model: {}", urdf.display()),
-        )
-        .replace("normal: { stiffness: 4.29e4", "normal: { stiffness: 4.29e7");
     let dir = tempfile::tempdir().unwrap();
-    let posture = dir.path().join("stiff.yaml");
-    std::fs::write(&posture, text).unwrap();
+    let posture = edited_example(
+        dir.path(),
+        "stiff.yaml",
+        &[("normal: { stiffness: 4.29e4", "normal: { stiffness: 4.29e7")],
+    );
     let report = dir.path().join("report");
     let out = Command::new(env!("CARGO_BIN_EXE_seatdyn"))
         .arg("validate")
