@@ -15,8 +15,9 @@
 //! SEATDYN_FUZZ_SLOW=1 prints every case slower than 50 ms (slow inputs are denial-of-service bugs too).
 //!
 //! tests/data/fuzz-corpus/ holds every input that ever crashed the loaders (see its README.md); it is
-//! replayed here so that those stay fixed. The targeted tests at the end check that each kind of rejection
-//! points at the right line with a useful hint.
+//! replayed here so that those stay fixed (a missing or empty corpus folder fails the test). The table of
+//! targeted rejections at the end checks that each kind of rejection points at the right file and line with
+//! a useful hint; add a row there for a new one.
 
 use std::collections::{BTreeMap, HashSet};
 use std::panic::{catch_unwind, AssertUnwindSafe};
