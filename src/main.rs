@@ -1,5 +1,6 @@
 //! `seatdyn`: the command-line tool. Thin: parses arguments, calls the library, renders errors.
 
+#[macro_use]
 mod cli;
 
 use clap::{Parser, Subcommand};
@@ -74,8 +75,15 @@ fn main() -> std::process::ExitCode {
         Command::Compare(a) => cli::compare::run(a),
         Command::Merge(a) => cli::batch::merge(a),
     };
+    // Output still buffered goes now, so that a full device is reported rather than lost.
+    let result = result.and_then(|()| {
+        use std::io::Write as _;
+        std::io::stdout().flush().map_err(cli::stdout_error)
+    });
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
+        // As Unix tools that die of SIGPIPE: silent, status 128 + 13.
+        Err(e) if cli::is_broken_pipe(&e) => std::process::ExitCode::from(141),
         Err(e) => {
             eprintln!("error: {e:#}");
             std::process::ExitCode::from(2)

@@ -32,6 +32,23 @@ pub struct BatchArgs {
     pub threads: Option<usize>,
 }
 
+/// The most variants one process computes: each holds its check rows (about 1 kB), so 10⁷ is ~10 GB at
+/// most; larger studies are split into shards.
+pub const MAX_VARIANTS_PER_RUN: usize = 10_000_000;
+
+/// The worker threads for `--threads`: 0 (or none) is every core; more than 8 per core is refused (the
+/// work is CPU-bound, so they would only contend).
+pub fn threads(requested: Option<usize>) -> anyhow::Result<usize> {
+    let cores = std::thread::available_parallelism().map_or(1, usize::from);
+    let n = requested.unwrap_or(0);
+    anyhow::ensure!(
+        n <= 8 * cores,
+        "--threads {n}: at most {} on this machine (8 per core; {cores} cores)\n  hint: the batch is CPU-bound: one thread per core (the default) is fastest",
+        8 * cores
+    );
+    Ok(n)
+}
+
 /// Runs the batch over the postures at `paths` and writes its files into `report`.
 pub fn run(paths: &[PathBuf], args: &BatchArgs, report: Option<&Path>) -> anyhow::Result<()> {
     let variants = args.variants.unwrap_or(0);
@@ -53,18 +70,22 @@ pub fn run(paths: &[PathBuf], args: &BatchArgs, report: Option<&Path>) -> anyhow
     };
     let shard = args.shard.unwrap_or(Shard::ALL);
     let count = shard.indices(variants).count();
+    anyhow::ensure!(
+        count <= MAX_VARIANTS_PER_RUN,
+        "--variants {variants}: {count} variants in one run; at most {MAX_VARIANTS_PER_RUN} (their results are held in memory)\n  hint: split the study with --shard K/N into runs of at most {MAX_VARIANTS_PER_RUN} variants each and join them with `seatdyn merge` (docs/cluster.md)"
+    );
+    let threads = threads(args.threads)?;
     let bar = super::count_bar(count as u64, "variants");
     let freqs = batch_grid();
     let check = |systems: &[&seatdyn::mechanics::System]| batch_checks(systems, &freqs);
     let tick = || bar.inc(1);
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.threads.unwrap_or(0))
+        .num_threads(threads)
         .build()
         .context("cannot start the worker threads")?;
     let started = std::time::Instant::now();
     let results = pool
-        .install(|| sensitivity::run(&models, &plan, shard, &check, &tick))
-        .map_err(anyhow::Error::msg)?;
+        .install(|| sensitivity::run(&models, &plan, shard, &check, &tick))?;
     bar.finish_and_clear();
     let (checks, params) = sensitivity::rows(&results);
     let failed_equilibrium = results.iter().filter(|r| r.error.is_some()).count();
@@ -76,22 +97,25 @@ pub fn run(paths: &[PathBuf], args: &BatchArgs, report: Option<&Path>) -> anyhow
         written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
     );
     if args.shard.is_none() {
-        print_summary(&checks, &params);
+        print_summary(&checks, &params)?;
     }
     Ok(())
 }
 
-fn print_summary(checks: &[sensitivity::CheckRow], params: &[sensitivity::ParameterRow]) {
-    println!(
+fn print_summary(
+    checks: &[sensitivity::CheckRow],
+    params: &[sensitivity::ParameterRow],
+) -> anyhow::Result<()> {
+    say!(
         "{:<26} {:<26} {:>6} {:>7} {:>10} {:>10} {:>10}  most correlated parameter",
         "check", "posture", "n", "passed", "p05", "p50", "p95"
-    );
+    )?;
     for s in sensitivity::summarise(checks, params) {
         if s.n == 0 {
-            println!(
+            say!(
                 "{:<26} {:<26} {:>6} {:>7}  not applicable in this batch",
                 s.id, s.posture, 0, "n/a"
-            );
+            )?;
             continue;
         }
         let top = s
@@ -101,7 +125,7 @@ fn print_summary(checks: &[sensitivity::CheckRow], params: &[sensitivity::Parame
             .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
             .map(|(p, r)| format!("{p} (r = {r:+.2})"))
             .unwrap_or_default();
-        println!(
+        say!(
             "{:<26} {:<26} {:>6} {:>6.1}% {:>10.4} {:>10.4} {:>10.4}  {top}",
             s.id,
             s.posture,
@@ -110,8 +134,9 @@ fn print_summary(checks: &[sensitivity::CheckRow], params: &[sensitivity::Parame
             s.p05,
             s.p50,
             s.p95
-        );
+        )?;
     }
+    Ok(())
 }
 
 /// Combines the partial files of the shards of one study.

@@ -25,9 +25,9 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<()> {
     let sys = super::load_system(&args.posture)?;
     let lin = linearise(&sys);
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&json(&sys, &lin))?);
+        say!("{}", serde_json::to_string_pretty(&json(&sys, &lin))?)?;
     } else {
-        print_report(&sys, &lin);
+        print_report(&sys, &lin)?;
     }
     Ok(())
 }
@@ -43,19 +43,19 @@ fn json(sys: &System, lin: &LinearModel) -> serde_json::Value {
     serde_json::json!({"dofs": sys.model.ndof(), "total_mass_kg": sys.model.total_mass(), "support_loads_n": loads})
 }
 
-fn print_report(sys: &System, lin: &LinearModel) {
+fn print_report(sys: &System, lin: &LinearModel) -> anyhow::Result<()> {
     let m = &sys.model;
     let weight = m.total_mass() * m.gravity;
-    println!("posture   {} ({})", m.name, m.posture_file.display());
-    println!(
+    say!("posture   {} ({})", m.name, m.posture_file.display())?;
+    say!(
         "model     {} — {} bodies, {} coordinates, {:.2} kg",
         m.urdf_file.display(),
         m.bodies.len(),
         m.ndof(),
         m.total_mass()
-    );
-    println!("preload   {:?}", m.preload);
-    println!("\ncoordinates (equilibrium; posture)");
+    )?;
+    say!("preload   {:?}", m.preload)?;
+    say!("\ncoordinates (equilibrium; posture)")?;
     for (i, d) in m.dofs.iter().enumerate() {
         let (eq, p, unit) = if d.is_angle() {
             (
@@ -66,29 +66,30 @@ fn print_report(sys: &System, lin: &LinearModel) {
         } else {
             (sys.equilibrium[i], m.posture[i], "m")
         };
-        println!("  {:<16} {:>10.4} {unit:<3} ({p:.4})", d.name, eq);
+        say!("  {:<16} {:>10.4} {unit:<3} ({p:.4})", d.name, eq)?;
     }
-    println!("\nbodies");
+    say!("\nbodies")?;
     for b in &m.bodies {
-        println!(
+        say!(
             "  {:<16} {:>8.3} kg   iyy {:.4} kg·m²",
             b.name, b.mass, b.iyy
-        );
+        )?;
     }
-    println!("\nstatic support loads (force on the body, seat frame)");
+    say!("\nstatic support loads (force on the body, seat frame)")?;
     for (s, f) in m.supports.iter().zip(&lin.static_forces) {
         let share = if weight > 0.0 {
             100.0 * f[1] / weight
         } else {
             0.0
         };
-        println!(
+        say!(
             "  {:<16} x {:>9.2} N   z {:>9.2} N   ({share:.1} % of the weight)",
             s.name, f[0], f[1]
-        );
+        )?;
     }
-    println!(
+    say!(
         "\nequilibrium residual {:.2e} N",
         LinearModel::equilibrium_residual(sys)
-    );
+    )?;
+    Ok(())
 }

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use seatdyn::output::compare_csv::write_csv;
+use seatdyn::output::guard::ReadFiles;
 use seatdyn::validation::compare::{compare_posture, CompareOptions, Spectrum};
 
 /// Compare postures: one CSV row each, with the apparent-mass and seat-to-head peaks, the 1-DoF fit of
@@ -38,8 +39,15 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<()> {
     let bar = super::count_bar(args.postures.len() as u64, "comparing postures");
     let mut rows = Vec::new();
     let mut curves = Vec::new();
+    let mut read = ReadFiles::new();
+    if let Some(s) = &args.spectrum {
+        read.add_as(s, "the spectrum");
+    }
+    let outputs = || args.output.iter().chain(args.plot.iter()).map(PathBuf::as_path);
     for p in &args.postures {
         let sys = super::load_system(p)?;
+        read.extend(&ReadFiles::of_model(&sys.model));
+        super::refuse_inputs(&read, outputs())?;
         let (row, c) =
             compare_posture(&sys, &options).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
         rows.push(row);

@@ -3,6 +3,8 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
+use seatdyn::output::atomic::write_atomic;
+use seatdyn::output::guard::ReadFiles;
 use seatdyn::output::mjcf::{to_mjcf, MjcfOptions};
 
 /// Export a posture for another engine (MuJoCo MJCF), at its static equilibrium.
@@ -24,8 +26,9 @@ pub struct ExportArgs {
 /// Runs `seatdyn export`.
 pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
     let sys = super::load_system(&args.posture)?;
+    super::refuse_inputs(&ReadFiles::of_model(&sys.model), [args.mjcf.as_path()])?;
     let text = to_mjcf(&sys, &MjcfOptions { timestep: args.dt })
         .map_err(|e| anyhow::anyhow!("{}: {e}", args.posture.display()))?;
-    std::fs::write(&args.mjcf, text)
+    write_atomic(&args.mjcf, |w| w.write_all(text.as_bytes()))
         .with_context(|| format!("cannot write {}", args.mjcf.display()))
 }

@@ -8,6 +8,7 @@ use seatdyn::exposure::{
     evaluate_record, ExposureReport, ExposureRequest, SeatSpec, SignalSpec,
 };
 use seatdyn::output::atomic::write_atomic;
+use seatdyn::output::guard::ReadFiles;
 use seatdyn::output::plots::{third_octave_figure, write_svg};
 use seatdyn::output::third_octave_csv;
 
@@ -46,6 +47,10 @@ pub fn run(args: &ExposureArgs) -> anyhow::Result<()> {
     {
         anyhow::bail!("--exposure-h {h}: an exposure period must be a positive number of hours");
     }
+    let mut read = ReadFiles::new();
+    read.add_as(&args.record, "the record");
+    let outputs = [&args.json, &args.third_octave, &args.plot];
+    super::refuse_inputs(&read, outputs.iter().filter_map(|p| p.as_deref()))?;
     let request = ExposureRequest {
         signals: args.signals.clone(),
         exposure_h: args.exposure_h.clone(),
@@ -53,7 +58,7 @@ pub fn run(args: &ExposureArgs) -> anyhow::Result<()> {
         third_octave: args.third_octave.is_some() || args.plot.is_some(),
     };
     let report = evaluate_record(&args.record, &request)?;
-    print_summary(&report);
+    print_summary(&report)?;
     if let Some(path) = &args.json {
         write_atomic(path, |w| {
             serde_json::to_writer_pretty(&mut *w, &report)?;
@@ -75,37 +80,37 @@ pub fn run(args: &ExposureArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn print_summary(r: &ExposureReport) {
-    println!(
+fn print_summary(r: &ExposureReport) -> anyhow::Result<()> {
+    say!(
         "record: {:.1} s at {:.3} Hz",
         r.duration_s, r.sampling_rate_hz
-    );
-    println!(
+    )?;
+    say!(
         "{:<20} {:>3} {:>5} {:>10} {:>10} {:>10} {:>10} {:>7}",
         "signal", "W", "k", "a_w m/s²", "MTVV", "VDV", "eVDV", "crest"
-    );
+    )?;
     for s in &r.signals {
-        println!(
+        say!(
             "{:<20} {:>3} {:>5.2} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>7.2}",
             s.column, s.weighting, s.k, s.a_w, s.mtvv, s.vdv, s.evdv, s.crest_factor
-        );
+        )?;
         if let Some(msdv) = s.msdv {
-            println!("{:<20} MSDV {msdv:.4} m/s^1.5", "");
+            say!("{:<20} MSDV {msdv:.4} m/s^1.5", "")?;
         }
         for advice in s.metrics.basic_method_advice() {
-            println!(
+            say!(
                 "{:<20} note: {}: use MTVV/VDV besides a_w (ISO 2631-1 6.3)",
                 "",
                 advice.describe()
-            );
+            )?;
         }
     }
-    println!(
+    say!(
         "vector sum: a_v = {:.4} m/s², VDV = {:.4} m/s^1.75; comfort: {}",
         r.vector_sum.a_v, r.vector_sum.vdv, r.comfort
-    );
+    )?;
     if let Some(d) = &r.daily {
-        println!(
+        say!(
             "daily ({:.2} h): A(8) = {:.4} m/s², VDV = {:.3} m/s^1.75; action value {}; limit value {}; {}",
             d.exposure_h,
             d.a8,
@@ -113,15 +118,16 @@ fn print_summary(r: &ExposureReport) {
             if d.action_value_exceeded { "EXCEEDED" } else { "not exceeded" },
             if d.limit_value_exceeded { "EXCEEDED" } else { "not exceeded" },
             d.health_guidance.describe()
-        );
+        )?;
     }
     if let Some(s) = &r.seat {
-        println!(
+        say!(
             "SEAT ({}): {:.3} ({:.1} %), from VDV {:.3}",
             s.weighting,
             s.value,
             100.0 * s.value,
             s.vdv_value
-        );
+        )?;
     }
+    Ok(())
 }

@@ -5,7 +5,10 @@ use std::path::PathBuf;
 use seatdyn::model::Model;
 use seatdyn::output::atomic::same_file;
 use seatdyn::output::fitted_posture::write_fitted;
-use seatdyn::validation::fit::{fit, parse_param, FitOptions, FitProblem, FitReport, Target};
+use seatdyn::output::guard::ReadFiles;
+use seatdyn::validation::fit::{
+    fit, parse_param, FitOptions, FitProblem, FitReport, Target, TargetKind,
+};
 
 /// Fit stiffness and damping values of a posture to targets, and write the fitted posture to a new file.
 ///
@@ -68,6 +71,13 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
         "-o {} is the input posture\n  hint: write the fitted posture to a new file (the input is never overwritten)",
         args.output.display()
     );
+    let mut read = ReadFiles::of_model(&model);
+    for t in &targets {
+        if let TargetKind::Dataset(d) = &t.kind {
+            read.add_as(&d.path, "a dataset");
+        }
+    }
+    super::refuse_inputs(&read, [args.output.as_path()])?;
     let dir = match args.output.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => std::path::Path::new("."),
@@ -91,7 +101,7 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
     bar.finish_and_clear();
     let command = command_line();
     write_fitted(&problem, &report, &command, &args.output)?;
-    print_summary(&report);
+    print_summary(&report)?;
     eprintln!(
         "fitted posture written to {} (reloaded: reproduces cost {:.6e})",
         args.output.display(),
@@ -113,13 +123,13 @@ fn command_line() -> String {
         .join(" ")
 }
 
-fn print_summary(r: &FitReport) {
-    println!(
+fn print_summary(r: &FitReport) -> anyhow::Result<()> {
+    say!(
         "{:<44} {:>12} {:>12}  bounds",
         "parameter", "before", "fitted"
-    );
+    )?;
     for ((p, v0), v) in r.params.iter().zip(&r.initial).zip(&r.values) {
-        println!(
+        say!(
             "{:<44} {:>12.5e} {:>12.5e}  [{:e}, {:e}]{}",
             p.label(),
             v0,
@@ -127,30 +137,31 @@ fn print_summary(r: &FitReport) {
             p.lo,
             p.hi,
             p.at_bound(*v)
-        );
+        )?;
     }
-    println!("\n{:<36} {:>8}  residuals", "target", "weight");
+    say!("\n{:<36} {:>8}  residuals", "target", "weight")?;
     for (t, res) in r.targets.iter().zip(&r.fitted.residuals) {
         let res: Vec<String> = res.iter().map(|x| format!("{x:+.3e}")).collect();
-        println!("{:<36} {:>8}  {}", t.label(), t.weight, res.join(", "));
+        say!("{:<36} {:>8}  {}", t.label(), t.weight, res.join(", "))?;
     }
     for (i, s) in r.starts.iter().enumerate() {
-        println!(
+        say!(
             "start {i}: cost {:.6e} ({} evaluations){}",
             s.cost,
             s.evaluations,
             if i == r.best { "  best" } else { "" }
-        );
+        )?;
     }
     let f = &r.fitted.features;
-    println!(
+    say!(
         "\ncost {:.6e} -> {:.6e}; AM peak {:.3} Hz, STHT peak {:.3} Hz, 1-DoF f0 {:.3} Hz zeta {:.4}",
         r.initial_cost, r.fitted.cost, f.am_peak_hz, f.stht_peak_hz, f.f0_hz, f.zeta
-    );
-    println!(
+    )?;
+    say!(
         "{} evaluations in {:.2} s ({:.0} per second)",
         r.evaluations,
         r.seconds,
         r.evaluations as f64 / r.seconds.max(1e-9)
-    );
+    )?;
+    Ok(())
 }

@@ -1,5 +1,14 @@
 //! The command-line shell: each subcommand parses its arguments and calls the library.
 
+/// `println!` that returns an error instead of panicking when stdout is a closed pipe or a full device;
+/// `main` stays silent on a broken pipe and reports any other failure as "cannot write stdout".
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout().lock(), $($arg)*).map_err($crate::cli::stdout_error)
+    }};
+}
+
 pub mod batch;
 pub mod check;
 pub mod compare;
@@ -16,11 +25,36 @@ use std::path::Path;
 use anyhow::Context;
 use seatdyn::mechanics::System;
 use seatdyn::model::Model;
+use seatdyn::output::guard::ReadFiles;
 
 /// Loads, validates and prepares (equilibrium) the posture at `path`.
 pub fn load_system(path: &Path) -> anyhow::Result<System> {
     let model = Model::load(path)?;
     System::new(model).with_context(|| format!("{}: no static equilibrium", path.display()))
+}
+
+/// The error of a failed write to stdout.
+pub fn stdout_error(e: std::io::Error) -> anyhow::Error {
+    anyhow::Error::new(e).context("cannot write stdout")
+}
+
+/// Whether `e` is a write into a pipe whose reader has gone (`seatdyn ... | head -1`).
+pub fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
+}
+
+/// Refuses, before any work, every output in `outputs` that is one of the files the command read.
+pub fn refuse_inputs<'a>(
+    read: &ReadFiles,
+    outputs: impl IntoIterator<Item = &'a Path>,
+) -> anyhow::Result<()> {
+    for out in outputs {
+        read.check(out)?;
+    }
+    Ok(())
 }
 
 /// Writes to `-o PATH` atomically or to stdout, naming the file in errors.

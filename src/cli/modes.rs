@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use seatdyn::analysis::{linearise, modes};
+use seatdyn::output::guard::ReadFiles;
 use seatdyn::output::modes_csv::{write_modes_csv, write_shapes_csv};
 
 /// Vibration modes of the posture linearised about its static equilibrium (damped, state space).
@@ -35,6 +36,9 @@ pub fn run(args: &ModesArgs) -> anyhow::Result<()> {
     let lin = linearise(&sys);
     let modes =
         modes(&lin).context("the mass matrix is singular or the eigenvalue iteration failed")?;
+    let read = ReadFiles::of_model(&sys.model);
+    let outputs = [&args.output, &args.shapes, &args.record];
+    super::refuse_inputs(&read, outputs.iter().filter_map(|p| p.as_deref()))?;
     super::write_output(args.output.as_deref(), |w| write_modes_csv(&modes, w))?;
     if let Some(path) = &args.shapes {
         super::write_output(Some(path), |w| write_shapes_csv(&sys.model, &modes, w))?;

@@ -87,13 +87,13 @@ pub fn run(args: &ValidateArgs) -> anyhow::Result<()> {
     results.push(softening);
     let curves = dataset_checks(&responses, &datasets);
     results.extend(curves.iter().map(|c| c.check.clone()));
-    print_table(&results);
+    print_table(&results)?;
     if let Some(dir) = &args.report {
         write_report(dir, &results, &responses, &curves)?;
         eprintln!("report written to {}", dir.join("index.md").display());
     }
     if !all_passed(&results) {
-        let _ = std::io::stdout().flush();
+        std::io::stdout().flush().map_err(super::stdout_error)?;
         std::process::exit(1);
     }
     Ok(())
@@ -160,7 +160,7 @@ fn shipped_postures(dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
     Ok(v)
 }
 
-fn print_table(results: &[CheckResult]) {
+fn print_table(results: &[CheckResult]) -> anyhow::Result<()> {
     // Curve ids (`curve:<file stem>`) can be long: the first columns fit the longest entry.
     let wid = results
         .iter()
@@ -174,12 +174,12 @@ fn print_table(results: &[CheckResult]) {
         .max()
         .unwrap_or(0)
         .max(20);
-    println!(
+    say!(
         "{:<wid$} {:<wpo$} {:>10}  {:<7} {:<40} note",
         "check", "posture", "measured", "status", "target"
-    );
+    )?;
     for r in results {
-        println!(
+        say!(
             "{:<wid$} {:<wpo$} {:>10.4}  {:<7} {:<40} {}",
             r.id,
             r.posture,
@@ -187,7 +187,7 @@ fn print_table(results: &[CheckResult]) {
             status(r),
             r.target,
             r.note
-        );
+        )?;
     }
     let failed = results.iter().filter(|r| status(r) == "FAILED").count();
     let na = results.iter().filter(|r| !r.applicable).count();
@@ -199,9 +199,10 @@ fn print_table(results: &[CheckResult]) {
                 && (r.target.contains("informational") || r.note.starts_with("informational"))
         })
         .count();
-    println!(
+    say!(
         "\n{} checks: {} passed ({info} of them informational, which cannot fail), {failed} failed, {na} not applicable",
         results.len(),
         results.len() - failed - na
-    );
+    )?;
+    Ok(())
 }

@@ -313,9 +313,7 @@ impl Model {
     /// Loads and validates the posture at `path` and the URDF it names.
     pub fn load(path: impl AsRef<Path>) -> Result<Model, LoadError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            LoadError::at(path, None, None, format!("cannot read the posture: {e}"))
-        })?;
+        let text = read_input(path, "posture")?;
         build::build(path, &text, urdf::read_urdf)
     }
 
@@ -360,4 +358,27 @@ impl Model {
     pub fn find_support(&self, name: &str) -> Option<usize> {
         self.supports.iter().position(|s| s.name == name)
     }
+}
+
+/// The largest posture or URDF file read (bytes). A real one is a few kB; a larger file is refused before
+/// it is parsed, so a malformed or hostile input cannot take minutes and gigabytes to reject.
+pub const MAX_INPUT_BYTES: u64 = 4 << 20;
+
+/// Reads a model input file (`what`: `posture`, `URDF`), refusing one larger than [`MAX_INPUT_BYTES`].
+pub fn read_input(path: &Path, what: &str) -> Result<String, LoadError> {
+    let cannot = |e: std::io::Error| LoadError::at(path, None, None, format!("cannot read the {what}: {e}"));
+    let size = std::fs::metadata(path).map_err(cannot)?.len();
+    if size > MAX_INPUT_BYTES {
+        return Err(LoadError::at(
+            path,
+            None,
+            None,
+            format!(
+                "the {what} is {:.1} MB; files over {} MB are refused (a {what} is a few kB: is this the right file?)",
+                size as f64 / 1e6,
+                MAX_INPUT_BYTES >> 20
+            ),
+        ));
+    }
+    std::fs::read_to_string(path).map_err(cannot)
 }

@@ -176,9 +176,8 @@ impl UrdfTree {
 
 /// Reads and validates the URDF at `path`.
 pub fn read_urdf(path: &Path) -> Result<UrdfTree, LoadError> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        LoadError::at(path, None, None, format!("cannot read the model: {e}"))
-            .hint("the posture's `model:` path is relative to the posture file")
+    let text = super::read_input(path, "model").map_err(|e| {
+        e.hint("the posture's `model:` path is relative to the posture file")
     })?;
     parse_urdf(path, &text)
 }

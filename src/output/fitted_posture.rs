@@ -4,7 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
-use super::atomic::{same_file, write_atomic};
+use super::atomic::{resolve_links, same_file, Temporary};
+use super::guard::{OverwritesInput, ReadFiles};
 use crate::model::parameters::{self, Edit};
 use crate::model::yaml_index::YamlIndex;
 use crate::model::{LoadError, Model};
@@ -16,6 +17,9 @@ pub enum FittedPostureError {
     /// The output is the input posture.
     #[error("-o {} is the input posture\n  hint: write the fitted posture to a new file (the input is never overwritten), e.g. `-o fitted.yaml`", .0.display())]
     IsInput(PathBuf),
+    /// The output is another file the fit read (the URDF).
+    #[error(transparent)]
+    Overwrites(#[from] OverwritesInput),
     /// The input posture cannot be read.
     #[error("cannot read {}: {source}", path.display())]
     Read {
@@ -241,8 +245,9 @@ fn quote_path(s: &str) -> String {
     }
 }
 
-/// Writes the fitted posture to `out` atomically and reloads it: it must parse and reproduce the fitted
-/// cost (to 1e-9 relative). Refuses to write over the input posture.
+/// Writes the fitted posture to `out` atomically, after reloading it from the temporary file: it must parse
+/// and reproduce the fitted cost (to 1e-9 relative), or nothing is written and an existing `out` is left
+/// as it was. Refuses to write over the input posture or its URDF.
 pub fn write_fitted(
     problem: &FitProblem,
     report: &FitReport,
@@ -253,37 +258,38 @@ pub fn write_fitted(
     if same_file(input, out) {
         return Err(FittedPostureError::IsInput(out.to_path_buf()));
     }
+    ReadFiles::of_model(&problem.model).check(out)?;
     let text = fitted_text(&problem.model, report, command_line, out)?;
-    write_atomic(out, |w| w.write_all(text.as_bytes())).map_err(|source| {
-        FittedPostureError::Write {
+    let target = resolve_links(out).map_err(|source| write_error(out, source))?;
+    // The temporary file sits beside the destination, so the `model:` path resolves from it as from `out`.
+    let tmp = Temporary::new(&target);
+    std::fs::write(tmp.path(), &text)
+        .and_then(|()| std::fs::File::open(tmp.path())?.sync_all())
+        .map_err(|source| write_error(out, source))?;
+    let reloaded = FitProblem {
+        model: Model::load(tmp.path())?,
+        ..problem.clone()
+    };
+    let again = reloaded
+        .evaluate(&reloaded.initial_values())
+        .map_err(|source| FittedPostureError::DoesNotEvaluate {
             path: out.to_path_buf(),
             source,
-        }
-    })?;
-    let check = || -> Result<(), FittedPostureError> {
-        let reloaded = FitProblem {
-            model: Model::load(out)?,
-            ..problem.clone()
-        };
-        let again = reloaded
-            .evaluate(&reloaded.initial_values())
-            .map_err(|source| FittedPostureError::DoesNotEvaluate {
-                path: out.to_path_buf(),
-                source,
-            })?;
-        let c = report.fitted.cost;
-        if (again.cost - c).abs() > 1e-9 * c.abs().max(1e-12) {
-            return Err(FittedPostureError::NotReproduced {
-                path: out.to_path_buf(),
-                written: again.cost,
-                fitted: c,
-            });
-        }
-        Ok(())
-    };
-    // A file that does not reproduce the fit is not left behind to be mistaken for one that does.
-    check().inspect_err(|_| {
-        let _ = std::fs::remove_file(out);
-    })
+        })?;
+    let c = report.fitted.cost;
+    if (again.cost - c).abs() > 1e-9 * c.abs().max(1e-12) {
+        return Err(FittedPostureError::NotReproduced {
+            path: out.to_path_buf(),
+            written: again.cost,
+            fitted: c,
+        });
+    }
+    tmp.rename_to(&target).map_err(|source| write_error(out, source))
 }
 
+fn write_error(out: &Path, source: std::io::Error) -> FittedPostureError {
+    FittedPostureError::Write {
+        path: out.to_path_buf(),
+        source,
+    }
+}

@@ -5,6 +5,7 @@ pub mod atomic;
 pub mod compare_csv;
 pub mod fitted_posture;
 pub mod frf_csv;
+pub mod guard;
 pub mod mjcf;
 pub mod modes_csv;
 pub mod plots;

@@ -112,15 +112,62 @@ pub struct Plan {
     pub postures: Vec<String>,
 }
 
+/// Why a batch cannot be set up.
+#[derive(Debug, Clone, thiserror::Error)]
+pub enum VaryError {
+    /// A plain `--vary` path that a posture lacks.
+    #[error("{posture}: {source}")]
+    Parameter {
+        /// The posture.
+        posture: String,
+        /// The error, with the valid paths.
+        source: parameters::ParameterError,
+    },
+    /// A `--vary` pattern that matches no parameter of any posture, or has more than one `*`.
+    #[error("--vary `{pattern}` matches no parameter of {postures}\n  hint: one `*` globs a run of characters; the parameters are: {valid}")]
+    NoMatch {
+        /// The pattern.
+        pattern: String,
+        /// The postures, comma-separated.
+        postures: String,
+        /// The valid paths of the first posture, comma-separated.
+        valid: String,
+    },
+}
+
+/// Refuses a `--vary` that would vary nothing: a pattern matching no parameter of any posture (a glob
+/// too), or one with more than one `*`.
+pub fn check_matches(models: &[Model], vary: &[Vary]) -> Result<(), VaryError> {
+    for v in vary {
+        let matches = |m: &Model| {
+            parameters::list(m)
+                .iter()
+                .any(|p| glob(&v.path, &p.path))
+        };
+        if v.path.matches('*').count() > 1 || !models.iter().any(matches) {
+            let valid = models.first().map(parameters::list).unwrap_or_default();
+            return Err(VaryError::NoMatch {
+                pattern: v.path.clone(),
+                postures: models.iter().map(|m| m.name.as_str()).collect::<Vec<_>>().join(", "),
+                valid: valid.iter().map(|p| p.path.as_str()).collect::<Vec<_>>().join(", "),
+            });
+        }
+    }
+    Ok(())
+}
+
 /// The resolved parameters of one posture: (parameter, nominal value, relative half-width).
-pub fn resolve(model: &Model, vary: &[Vary]) -> Result<Vec<(Parameter, f64, f64)>, String> {
+pub fn resolve(model: &Model, vary: &[Vary]) -> Result<Vec<(Parameter, f64, f64)>, VaryError> {
     let all = parameters::list(model);
     let mut out: Vec<(Parameter, f64, f64)> = Vec::new();
     for v in vary {
         let hits: Vec<&Parameter> = all.iter().filter(|p| glob(&v.path, &p.path)).collect();
         if hits.is_empty() && !v.path.contains('*') {
             // A plain path must exist in every posture; `find` gives the error with the valid paths.
-            Parameter::find(model, &v.path).map_err(|e| e.to_string())?;
+            Parameter::find(model, &v.path).map_err(|source| VaryError::Parameter {
+                posture: model.name.clone(),
+                source,
+            })?;
         }
         for p in hits {
             // A later request for the same parameter replaces an earlier one (glob, then a specific path).
@@ -181,10 +228,11 @@ pub fn run(
     shard: Shard,
     check: &(dyn Fn(&[&System]) -> Vec<CheckResult> + Sync),
     progress: &(dyn Fn() + Sync),
-) -> Result<Vec<VariantResult>, String> {
+) -> Result<Vec<VariantResult>, VaryError> {
+    check_matches(models, &plan.vary)?;
     let resolved = models
         .iter()
-        .map(|m| resolve(m, &plan.vary).map_err(|e| format!("{}: {e}", m.name)))
+        .map(|m| resolve(m, &plan.vary))
         .collect::<Result<Vec<_>, _>>()?;
     let indices: Vec<usize> = shard.indices(plan.variants).collect();
     Ok(indices

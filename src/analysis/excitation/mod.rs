@@ -26,7 +26,7 @@ mod record;
 mod spec;
 mod taper;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 pub use closed_form::{PulseShape, SweepLaw};
 pub use error::ExcitationError;
@@ -54,6 +54,8 @@ enum Kind {
     },
     Pulse(Pulse),
     File {
+        /// The CSV file it was read from.
+        path: PathBuf,
         record: Record,
         taper: Taper,
     },
@@ -110,7 +112,7 @@ impl Signal {
                 }
             }
             Kind::Pulse(p) => p.at(t),
-            Kind::File { record, taper } => {
+            Kind::File { record, taper, .. } => {
                 if t >= record.length() {
                     [0.0; 3]
                 } else {
@@ -147,6 +149,14 @@ impl Signal {
     pub fn random_period(&self) -> Option<f64> {
         match &self.kind {
             Kind::Random { table, .. } => Some(table.period),
+            _ => None,
+        }
+    }
+
+    /// The CSV file a measured (`file(...)`) signal was read from.
+    pub fn file(&self) -> Option<&Path> {
+        match &self.kind {
+            Kind::File { path, .. } => Some(path),
             _ => None,
         }
     }
@@ -287,6 +297,7 @@ fn parse_file(args: &Args, base_dir: &Path) -> Result<Kind, ExcitationError> {
     let ramp = ramp.unwrap_or((0.1 * length).min(1.0));
     check_ramps(args, length, ramp, ramp, "record")?;
     Ok(Kind::File {
+        path,
         record,
         taper: Taper {
             rise: ramp,
@@ -368,6 +379,11 @@ impl Excitations {
     /// The signal of each input (model.inputs order).
     pub fn signals(&self) -> &[Option<Signal>] {
         &self.signals
+    }
+
+    /// The CSV files the measured signals were read from.
+    pub fn files(&self) -> impl Iterator<Item = &Path> {
+        self.signals.iter().flatten().filter_map(Signal::file)
     }
 
     /// Input displacement, velocity and acceleration of every model input (model.inputs order) at time t (s).
