@@ -63,6 +63,13 @@ Files: docs/batches.md.")]
 
 fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
+    // SIGINT, SIGTERM, SIGHUP: remove the hidden temporary files of the writes in flight, so an
+    // interrupted run leaves no half-written file behind (the destinations are untouched), then exit as
+    // a shell expects of an interrupted command.
+    let _ = ctrlc::set_handler(|| {
+        seatdyn::output::atomic::remove_temporaries();
+        std::process::exit(130);
+    });
     let result = match &cli.command {
         Command::Check(a) => cli::check::run(a),
         Command::Frf(a) => cli::frf::run(a),

@@ -70,6 +70,16 @@ pub enum SimulationError {
         /// Residual left (N).
         residual: f64,
     },
+    /// The error control needed more steps than any sane run takes.
+    #[error("the error control needed more than {steps} steps by t = {t:.6} s (tolerance {tolerance:e} m): the tolerance is too tight for this body; loosen --adaptive (1e-6 m is ample for vibration)")]
+    TooManySteps {
+        /// Time reached (s).
+        t: f64,
+        /// Steps taken.
+        steps: u64,
+        /// The tolerance asked.
+        tolerance: f64,
+    },
     /// The state became non-finite.
     #[error("the state became non-finite at t = {0:.6} s; the excitation may be too violent for this step")]
     NonFinite(f64),
@@ -179,6 +189,13 @@ const MAX_SPLITS: u32 = 8;
 
 /// Smallest step the error control may take, relative to the output interval.
 const MIN_STEP_FRACTION: f64 = 1e-6;
+/// The most internal steps (tries included) per output interval, on average over the run, before the error
+/// control gives up: 10³ on a 1 ms output grid is a 1 µs step, far below any vibration time scale (a
+/// sensible tolerance takes 1 to 10).
+const MAX_ADAPTIVE_STEPS_PER_OUTPUT: u64 = 1_000;
+/// The tightest error-control tolerance (m or rad): a few hundred ulps of a body's size; below it the
+/// estimate measures round-off, and the step would shrink without end.
+pub const MIN_ADAPTIVE_TOLERANCE: f64 = 1e-12;
 
 /// Error-controlled stepping between uniformly spaced outputs: a step whose local error estimate exceeds
 /// `tol` is redone smaller; the next step grows or shrinks by the usual (1/err)^(1/3) rule.
@@ -193,9 +210,19 @@ fn adaptive(
     let c = st.c;
     let mut h = dt_out;
     let mut t = 0.0;
+    let max_steps = MAX_ADAPTIVE_STEPS_PER_OUTPUT * (outputs as u64).max(1);
+    let mut steps = 0u64;
     for k in 1..=outputs / st.opts.output_every {
         let t_out = k as f64 * dt_out;
         while t < t_out - 1e-12 * dt_out {
+            steps += 1;
+            if steps > max_steps {
+                return Err(SimulationError::TooManySteps {
+                    t,
+                    steps: max_steps,
+                    tolerance: tol,
+                });
+            }
             let h_try = h.min(t_out - t);
             let saved = (st.q.clone(), st.v.clone(), st.qdd.clone(), st.a.clone());
             st.advance(t + h_try, h_try)?;
@@ -232,6 +259,13 @@ fn check(o: &SimulationOptions) -> Result<(), SimulationError> {
     }
     if o.output_every == 0 || o.max_iterations == 0 {
         return bad("output_every and max_iterations must be ≥ 1");
+    }
+    if let Some(tol) = o.adaptive {
+        if !(tol.is_finite() && tol >= MIN_ADAPTIVE_TOLERANCE) {
+            return Err(SimulationError::Options(format!(
+                "the adaptive tolerance {tol:e} must be a displacement of at least {MIN_ADAPTIVE_TOLERANCE:e} m (f64 cannot resolve less; 1e-6 m is ample for vibration)"
+            )));
+        }
     }
     Ok(())
 }

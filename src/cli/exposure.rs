@@ -43,9 +43,9 @@ pub fn run(args: &ExposureArgs) -> anyhow::Result<()> {
     if let Some(h) = args
         .exposure_h
         .iter()
-        .find(|h| !(h.is_finite() && **h > 0.0))
+        .find(|h| !(h.is_finite() && **h > 0.0 && **h <= 24.0))
     {
-        anyhow::bail!("--exposure-h {h}: an exposure period must be a positive number of hours");
+        anyhow::bail!("--exposure-h {h}: a daily exposure period is a positive number of hours, at most 24");
     }
     let mut read = ReadFiles::new();
     read.add_as(&args.record, "the record");

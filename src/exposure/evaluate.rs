@@ -198,6 +198,11 @@ pub struct ExposureReport {
     pub third_octave: Option<Vec<Vec<BandLevel>>>,
 }
 
+/// The lowest sampling rate evaluated (Hz): twice the 80 Hz upper limit of the ISO 2631-1 weightings.
+pub const MIN_SAMPLING_RATE_HZ: f64 = 160.0;
+/// The highest sampling rate evaluated (Hz): far above any vibration record; a higher one is a unit error.
+pub const MAX_SAMPLING_RATE_HZ: f64 = 100_000.0;
+
 /// Evaluates the record at `path` in one pass with constant memory.
 pub fn evaluate_record(
     path: &Path,
@@ -218,6 +223,14 @@ pub fn evaluate_reader(
     request: &ExposureRequest,
 ) -> Result<ExposureReport, RecordError> {
     let fs = reader.sampling_rate_hz();
+    if !(MIN_SAMPLING_RATE_HZ..=MAX_SAMPLING_RATE_HZ).contains(&fs) {
+        return Err(RecordError {
+            path: reader.path().to_path_buf(),
+            line: 0,
+            message: format!("the record is sampled at {fs:.6e} Hz; the weightings are evaluated for {MIN_SAMPLING_RATE_HZ} to {MAX_SAMPLING_RATE_HZ} Hz"),
+            hint: "ISO 2631-1 weights up to 80 Hz, so a record needs at least twice that rate (docs/iso2631.md gives the accuracy at each rate); check the time_s column's unit (seconds)".into(),
+        });
+    }
     let mut channels: Vec<(WeightingFilter, MetricsAccumulator)> = request
         .signals
         .iter()
@@ -243,6 +256,19 @@ pub fn evaluate_reader(
         }
     }
     let metrics: Vec<SignalMetrics> = channels.iter().map(|(_, m)| m.metrics()).collect();
+    if let Some((i, _)) = metrics
+        .iter()
+        .enumerate()
+        .find(|(_, m)| !(m.a_w.is_finite() && m.vdv.is_finite() && m.mtvv.is_finite()))
+    {
+        let column = request.signals.get(i).map_or("the seat or floor column", |s| s.column.as_str());
+        return Err(RecordError {
+            path: reader.path().to_path_buf(),
+            line: 0,
+            message: format!("the metrics of `{column}` overflow (its values are too large for r.m.s. and VDV in f64)"),
+            hint: "the signals must be accelerations in m/s²: check the column's unit and scale".into(),
+        });
+    }
     Ok(report(
         fs,
         request,

@@ -98,6 +98,11 @@ impl RecordReader {
         Ok(reader)
     }
 
+    /// The file read (as named in errors).
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
     /// The header's column names.
     pub fn columns(&self) -> &[String] {
         &self.columns

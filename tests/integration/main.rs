@@ -10,6 +10,7 @@ mod datasets;
 mod excitation;
 mod fit;
 mod fuzz_loaders;
+mod hardening;
 mod iso2631;
 mod lagrange;
 mod limits;

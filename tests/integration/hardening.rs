@@ -1,0 +1,178 @@
+//! Hostile use of the command line: a table of commands with the exit code and message each must give,
+//! run in a fresh copy of the example posture, its URDF and a measured record. After every row the inputs
+//! must be byte for byte what they were: no command may replace a file it read.
+
+use std::path::Path;
+use std::process::{Command, Stdio};
+
+use super::common::{read, write, EXAMPLE, EXAMPLE_URDF};
+
+/// One row: the arguments (`{d}` is the scratch folder), the exit code, fragments the stderr must hold.
+struct Case {
+    name: &'static str,
+    args: &'static [&'static str],
+    rc: i32,
+    stderr: &'static [&'static str],
+}
+
+const fn case(
+    name: &'static str,
+    args: &'static [&'static str],
+    rc: i32,
+    stderr: &'static [&'static str],
+) -> Case {
+    Case {
+        name,
+        args,
+        rc,
+        stderr,
+    }
+}
+
+const POSTURE: &str = "postures/example-upright.yaml";
+const URDF: &str = "models/example-seated-5seg.urdf";
+const RECORD: &str = "record.csv";
+const REFUSED: &str = "inputs are never overwritten";
+
+#[rustfmt::skip]
+fn cases() -> Vec<Case> {
+    vec![
+        case("frf -o the posture", &["frf", POSTURE, "-o", POSTURE], 2, &["is the posture of this command", REFUSED]),
+        case("frf -o the posture, spelled ./", &["frf", POSTURE, "-o", "./postures/../postures/example-upright.yaml"], 2, &["is the posture"]),
+        case("frf -o a hard link to the URDF", &["frf", POSTURE, "-o", "hard.urdf"], 2, &["is the model (URDF)"]),
+        case("modes -o the URDF", &["modes", POSTURE, "-o", URDF], 2, &["is the model (URDF)"]),
+        case("modes --shapes the posture", &["modes", POSTURE, "--shapes", POSTURE], 2, &["is the posture"]),
+        case("export --mjcf the URDF", &["export", POSTURE, "--mjcf", URDF], 2, &["is the model (URDF)"]),
+        case("exposure --json its record", &["exposure", RECORD, "--signal", "a:Wk", "--json", RECORD], 2, &["is the record"]),
+        case("exposure --plot its record", &["exposure", RECORD, "--signal", "a:Wk", "--plot", RECORD], 2, &["is the record"]),
+        case("compare -o a posture", &["compare", POSTURE, "-o", POSTURE], 2, &["is the posture"]),
+        case("compare --plot the URDF", &["compare", POSTURE, "--plot", URDF], 2, &["is the model (URDF)"]),
+        case("fit -o its URDF", &["fit", POSTURE, "--target", "am_peak_hz=5", "--param", "joints.neck.damping=1:100", "-o", URDF], 2, &["is the model (URDF)"]),
+        case("a full device reports the error", &["frf", POSTURE, "-o", "/dev/full"], 2, &["cannot write /dev/full", "No space left"]),
+        case("stdout on a full device", &["check", POSTURE], 2, &["cannot write stdout", "No space left"]),
+        case("--variants beyond one run", &["validate", POSTURE, "--variants", "1000000000000", "--vary", "joints.*=±20", "--report", "mc"], 2, &["at most 10000000", "--shard K/N"]),
+        case("--threads far beyond the cores", &["validate", POSTURE, "--variants", "2", "--vary", "joints.*=±20", "--threads", "100000", "--report", "mc"], 2, &["--threads 100000: at most"]),
+        case("--vary a glob that matches nothing", &["validate", POSTURE, "--variants", "2", "--vary", "foo.*=±20", "--report", "mc"], 2, &["`foo.*` matches no parameter", "joints.lumbar.stiffness"]),
+        case("--vary with two globs", &["validate", POSTURE, "--variants", "2", "--vary", "*.*=±20", "--report", "mc"], 2, &["`*.*` matches no parameter"]),
+        case("--vary a joint that does not exist", &["validate", POSTURE, "--variants", "2", "--vary", "joints.elbow.stiffness=±20", "--report", "mc"], 2, &["elbow", "joints.lumbar.stiffness"]),
+        case("an oversized posture", &["check", "big.yaml"], 2, &["files over 4 MB are refused"]),
+        case("exposure of a 2 Hz record", &["exposure", "slow.csv", "--signal", "a:Wk"], 2, &["sampled at 2", "160 to 100000 Hz"]),
+        case("exposure of a 1 MHz record", &["exposure", "fast.csv", "--signal", "a:Wk"], 2, &["sampled at 1", "160 to 100000 Hz"]),
+        case("exposure of values that overflow", &["exposure", "huge.csv", "--signal", "a:Wk"], 2, &["overflow", "m/s²"]),
+        case("exposure for 1e9 hours", &["exposure", RECORD, "--signal", "a:Wk", "--exposure-h", "1e9"], 2, &["at most 24"]),
+    ]
+}
+
+/// A scratch folder with the example posture and URDF (in their usual layout), a hard link to the URDF
+/// and a small measured record.
+fn scratch() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), POSTURE, &read(EXAMPLE));
+    write(dir.path(), URDF, &read(EXAMPLE_URDF));
+    std::fs::hard_link(dir.path().join(URDF), dir.path().join("hard.urdf")).unwrap();
+    let rows: String = (0..2000)
+        .map(|i| format!("{},{}\n", i as f64 / 1000.0, (i as f64 * 0.02).sin()))
+        .collect();
+    write(dir.path(), RECORD, &format!("time_s,a\n{rows}"));
+    let record = |name: &str, dt: f64, a: f64| {
+        let rows: String = (0..400).map(|i| format!("{},{a}\n", i as f64 * dt)).collect();
+        write(dir.path(), name, &format!("time_s,a\n{rows}"));
+    };
+    record("slow.csv", 0.5, 1.0);
+    record("fast.csv", 1e-6, 1.0);
+    record("huge.csv", 1e-3, 1e300);
+    dir
+}
+
+fn inputs(dir: &Path) -> Vec<Vec<u8>> {
+    [POSTURE, URDF, RECORD]
+        .iter()
+        .map(|f| std::fs::read(dir.join(f)).unwrap())
+        .collect()
+}
+
+fn seatdyn(dir: &Path, args: &[&str]) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_seatdyn"));
+    c.args(args).current_dir(dir).stdin(Stdio::null());
+    c
+}
+
+/// Runs a row; the stdout of `check` goes to /dev/full, every other stdout is discarded.
+fn run_case(c: &Case) -> Result<(), String> {
+    let dir = scratch();
+    if c.args.contains(&"big.yaml") {
+        write(dir.path(), "big.yaml", &format!("# {}\n", "x".repeat(5 << 20)));
+    }
+    let before = inputs(dir.path());
+    let stdout = if c.name.starts_with("stdout") {
+        std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap().into()
+    } else {
+        Stdio::null()
+    };
+    let out = seatdyn(dir.path(), c.args)
+        .stdout(stdout)
+        .output()
+        .map_err(|e| e.to_string())?;
+    let err = String::from_utf8_lossy(&out.stderr);
+    let mut wrong = Vec::new();
+    if out.status.code() != Some(c.rc) {
+        wrong.push(format!("exit {:?}, expected {}", out.status.code(), c.rc));
+    }
+    for f in c.stderr {
+        if !err.contains(f) {
+            wrong.push(format!("stderr lacks `{f}`"));
+        }
+    }
+    if err.contains("panicked") {
+        wrong.push("panicked".into());
+    }
+    if inputs(dir.path()) != before {
+        wrong.push("an input file changed".into());
+    }
+    if wrong.is_empty() {
+        Ok(())
+    } else {
+        Err(format!("{}: {} (stderr: {err})", c.name, wrong.join("; ")))
+    }
+}
+
+#[test]
+fn hostile_commands_get_clear_errors_and_lose_no_file() {
+    let failures: Vec<String> = cases().iter().filter_map(|c| run_case(c).err()).collect();
+    assert!(
+        failures.is_empty(),
+        "{} of {} rows failed:\n{}",
+        failures.len(),
+        cases().len(),
+        failures.join("\n")
+    );
+}
+
+#[test]
+fn a_closed_pipe_is_silent() {
+    let dir = scratch();
+    let mut child = seatdyn(dir.path(), &["check", POSTURE])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take()); // the reader goes away before the first line
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(141), "{out:?}");
+    assert!(out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+#[test]
+fn an_output_through_a_symbolic_link_replaces_its_target_and_keeps_the_link() {
+    let dir = scratch();
+    std::fs::write(dir.path().join("real.csv"), "old").unwrap();
+    std::os::unix::fs::symlink("real.csv", dir.path().join("link.csv")).unwrap();
+    let out = seatdyn(dir.path(), &["modes", POSTURE, "-o", "link.csv"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{out:?}");
+    let link = std::fs::symlink_metadata(dir.path().join("link.csv")).unwrap();
+    assert!(link.file_type().is_symlink());
+    let text = std::fs::read_to_string(dir.path().join("real.csv")).unwrap();
+    assert!(text.starts_with("mode,frequency_hz"), "{text}");
+}
