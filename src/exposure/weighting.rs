@@ -13,7 +13,7 @@ use nalgebra::Complex;
 use super::filter::AnalogSection;
 
 /// The weighting parameters as shipped (ISO 2631-1 table 3, ISO 8041), embedded so the binary is self-contained.
-const PARAMETERS_CSV: &str = include_str!("../../../data/iso8041/parameters.csv");
+const PARAMETERS_CSV: &str = include_str!("../../data/iso8041/parameters.csv");
 
 /// Quality factor of the band-limiting high- and low-pass stages (Butterworth), Q1 = Q2 = 1/√2 (ISO 2631-1).
 pub const BAND_LIMIT_Q: f64 = std::f64::consts::FRAC_1_SQRT_2;
