@@ -1,14 +1,16 @@
 //! seatdyn — a sagittal-plane multibody simulator of the seated human body under whole-body vibration.
 //!
 //! The flow is one-way, and so is the module tree (each room imports only from the rooms before it):
-//! formats ([`model`]) → mechanics ([`mechanics`]) → analyses ([`analysis`]) → exposure ([`exposure`],
-//! ISO 2631-1) and validation ([`validation`], against published data) → outputs ([`output`]). The
-//! command-line tool (`src/main.rs`, `src/cli/`) is a thin shell over this library.
+//! the sagittal plane ([`planar`]: scalar, pitch rotation, poses) → formats ([`model`]) → mechanics
+//! ([`mechanics`]) → analyses ([`analysis`]) → exposure ([`exposure`], ISO 2631-1) and validation
+//! ([`validation`], against published data) → outputs ([`output`]). The command-line
+//! tool (`src/main.rs`, `src/cli/`) is a thin shell over this library.
 //!
 //! Conventions (see `docs/conventions.md`): SI units inside, ISO 2631-1 basicentric axes (x forward, y left,
 //! z up), the body lives in the x–z plane, pitch is rotation about +y (positive tips +z towards +x).
 #![warn(missing_docs)]
 
+pub mod planar;
 pub mod model;
 pub mod mechanics;
 pub mod analysis;

@@ -30,7 +30,8 @@ use rapier3d_f64::prelude::{
 use super::trajectory::{Sample, Trajectory};
 use crate::mechanics::system::CouplingEnd2;
 use crate::mechanics::System;
-use crate::model::{Attachment, DofKind, Pose2, RootCoordinate};
+use crate::model::{Attachment, DofKind, RootCoordinate};
+use crate::planar::{perp, xz, Planar, Pose2, Rot2};
 
 /// Why a rapier run could not be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -172,20 +173,9 @@ struct Frame {
 impl Frame {
     /// A body-fixed point (body frame) in the world, and its velocity.
     fn point(&self, r: [f64; 2]) -> (Vector2<f64>, Vector2<f64>) {
-        let p = self.p + rotate(self.theta, Vector2::new(r[0], r[1]));
+        let p = self.p + Rot2::new(self.theta).apply(xz(r[0], r[1]));
         (p, self.vcom + perp(p - self.com) * self.omega)
     }
-}
-
-/// `R(θ) r` (seat-frame rotation convention: positive pitch tips +z towards +x).
-fn rotate(theta: f64, r: Vector2<f64>) -> Vector2<f64> {
-    let (s, c) = theta.sin_cos();
-    Vector2::new(c * r.x + s * r.y, c * r.y - s * r.x)
-}
-
-/// `ŷ × w` in the x–z plane: the rate of w turning at unit rate about +y.
-fn perp(w: Vector2<f64>) -> Vector2<f64> {
-    Vector2::new(w.y, -w.x)
 }
 
 /// Wraps an angle into (−π, π].
@@ -194,8 +184,9 @@ fn wrap(a: f64) -> f64 {
     a - two_pi * ((a + std::f64::consts::PI) / two_pi).ceil() + two_pi
 }
 
+/// A planar vector (x, z) as rapier's 3-D vector (y = 0).
 fn v3(p: Vector2<f64>) -> Vector {
-    Vector::new(p.x, 0.0, p.y)
+    Vector::new(p.x(), 0.0, p.z())
 }
 
 fn pose3(p: Pose2) -> Pose {
@@ -375,10 +366,10 @@ impl<'a> Engine<'a> {
                 let com = rb.center_of_mass();
                 let v = rb.linvel();
                 Frame {
-                    p: Vector2::new(pos.translation.x, pos.translation.z),
+                    p: xz(pos.translation.x, pos.translation.z),
                     theta,
-                    com: Vector2::new(com.x, com.z),
-                    vcom: Vector2::new(v.x, v.z),
+                    com: xz(com.x, com.z),
+                    vcom: xz(v.x, v.z),
                     omega: rb.angvel().y,
                 }
             })
@@ -397,9 +388,10 @@ impl<'a> Engine<'a> {
             match body.attachment {
                 Attachment::Root(root) => {
                     let (_, v) = f.point([0.0, 0.0]);
-                    for (k, (value, rate)) in [(f.p.x, v.x), (f.p.y, v.y), (f.theta, f.omega)]
-                        .into_iter()
-                        .enumerate()
+                    for (k, (value, rate)) in
+                        [(f.p.x(), v.x()), (f.p.z(), v.z()), (f.theta, f.omega)]
+                            .into_iter()
+                            .enumerate()
                     {
                         if let RootCoordinate::Free(i) = root[k] {
                             q[i] = value;
@@ -421,7 +413,7 @@ impl<'a> Engine<'a> {
                         }
                         DofKind::Prismatic { axis, .. } => {
                             let (pj, vj) = pf.point([origin.x, origin.z]);
-                            let e = rotate(pf.theta + origin.pitch, Vector2::new(axis[0], axis[1]));
+                            let e = Rot2::new(pf.theta + origin.pitch).apply(xz(axis[0], axis[1]));
                             let (pc, vc) = f.point([0.0, 0.0]);
                             q[dof] = e.dot(&(pc - pj));
                             qd[dof] = (perp(e) * pf.omega).dot(&(pc - pj)) + e.dot(&(vc - vj));
@@ -437,7 +429,7 @@ impl<'a> Engine<'a> {
             .iter()
             .map(|s| {
                 let (_, v) = frames[s.at.body].point(s.at.point);
-                [v.x, v.y, frames[s.at.body].omega]
+                [v.x(), v.z(), frames[s.at.body].omega]
             })
             .collect();
         Kinematics { q, qd, sensors }
@@ -471,10 +463,10 @@ impl<'a> Engine<'a> {
                     let s = &model.supports[support];
                     let [cu, cud] = ch[s.channel];
                     let rest = s.frame.apply(point);
-                    let rho = rotate(cu[2], Vector2::new(rest[0], rest[1]));
+                    let rho = Rot2::new(cu[2]).apply(xz(rest[0], rest[1]));
                     (
-                        rho + Vector2::new(cu[0], cu[1]),
-                        Vector2::new(cud[0], cud[1]) + perp(rho) * cud[2],
+                        rho + xz(cu[0], cu[1]),
+                        xz(cud[0], cud[1]) + perp(rho) * cud[2],
                         s.frame.pitch + cu[2],
                         cud[2],
                     )
@@ -485,8 +477,8 @@ impl<'a> Engine<'a> {
                     (p, v, f.theta, f.omega)
                 }
             };
-            let (s, c) = theta_b.sin_cos();
-            let (t, n) = (Vector2::new(c, -s), Vector2::new(s, c));
+            let rot_b = Rot2::new(theta_b);
+            let (t, n) = (rot_b.x_axis(), rot_b.z_axis());
             let (d, dd) = (pa - pb, va - vb);
             let dn = n.dot(&d) - resolved.rest[0];
             let dt = t.dot(&d) - resolved.rest[1];
@@ -504,8 +496,8 @@ impl<'a> Engine<'a> {
             rb.add_force_at_point(v3(-f), v3(pa), false);
             match resolved.end {
                 CouplingEnd2::Support { support, .. } => {
-                    out.support[support][0] -= f.x;
-                    out.support[support][1] -= f.y;
+                    out.support[support][0] -= f.x();
+                    out.support[support][1] -= f.z();
                 }
                 CouplingEnd2::Body { body, .. } => {
                     // The reaction at B, and the moment of b's turning axes (from the potential).
@@ -537,13 +529,13 @@ mod tests {
     fn the_rotation_conventions_agree() {
         // seatdyn's R(θ) and rapier's rotation about +y map body vectors alike.
         let theta = 0.37;
-        let r = Vector2::new(0.2, -0.7);
-        let a = rotate(theta, r);
+        let r = xz(0.2, -0.7);
+        let a = Rot2::new(theta).apply(r);
         let b = Rotation::from_rotation_y(theta) * v3(r);
-        assert!((a.x - b.x).abs() < 1e-15 && (a.y - b.z).abs() < 1e-15 && b.y.abs() < 1e-15);
+        assert!((a.x() - b.x).abs() < 1e-15 && (a.z() - b.z).abs() < 1e-15 && b.y.abs() < 1e-15);
         // ŷ × w
         let w = Vector::Y.cross(v3(r));
         let p = perp(r);
-        assert!((p.x - w.x).abs() < 1e-15 && (p.y - w.z).abs() < 1e-15);
+        assert!((p.x() - w.x).abs() < 1e-15 && (p.z() - w.z).abs() < 1e-15);
     }
 }

@@ -1,46 +1,13 @@
 //! Forward-mode dual numbers: the linearisation differentiates the very equations the time integrator
 //! solves, exactly (to round-off), instead of by finite differences.
 //!
-//! [`Real`] is the scalar the mechanics is written against; `f64` evaluates, [`Dual`] evaluates and
-//! differentiates along one seeded direction at the same time.
+//! [`Real`] (defined in [`crate::planar`], re-exported here) is the scalar the mechanics is written
+//! against; `f64` evaluates, [`Dual`] evaluates and differentiates along one seeded direction at the same
+//! time.
 
 use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 
-/// The scalar of the generic mechanics: `f64` or [`Dual`].
-pub trait Real:
-    nalgebra::Scalar
-    + Copy
-    + num_traits::Zero
-    + num_traits::One
-    + Add<Output = Self>
-    + Sub<Output = Self>
-    + Mul<Output = Self>
-    + Div<Output = Self>
-    + Neg<Output = Self>
-    + AddAssign
-    + SubAssign
-    + MulAssign
-    + DivAssign
-{
-    /// A constant.
-    fn cst(v: f64) -> Self;
-    /// The value (the real part of a dual).
-    fn value(self) -> f64;
-    /// Sine and cosine.
-    fn sin_cos(self) -> (Self, Self);
-}
-
-impl Real for f64 {
-    fn cst(v: f64) -> Self {
-        v
-    }
-    fn value(self) -> f64 {
-        self
-    }
-    fn sin_cos(self) -> (Self, Self) {
-        f64::sin_cos(self)
-    }
-}
+pub use crate::planar::Real;
 
 /// A dual number `re + du·ε` with ε² = 0: `du` carries the derivative along the seeded direction.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -9,10 +9,10 @@
 
 use nalgebra::Vector2;
 
-use super::dual::Real;
-use super::kinematics::{axes, cv, forward, partial, perp, rotate, Coordinates, FrameMotion};
+use super::kinematics::{forward, partial, Coordinates, FrameMotion};
 use super::spring_law::elastic_force;
 use super::system::{CouplingEnd2, System};
+use crate::planar::{constant, perp, to_array, xz, Pose2, Real, Rot2};
 
 /// Prescribed input motion: displacement and velocity of every model input (seat frame; m, rad).
 #[derive(Debug, Clone, Copy)]
@@ -62,11 +62,11 @@ pub struct Evaluation<T: Real> {
     pub couplings: Vec<CouplingState<T>>,
 }
 
-/// Motion of a coupling's `b` end: its point, the point's velocity, b's frame and angular velocity.
+/// Motion of a coupling's `b` end: its point, the point's velocity, b's rotation and angular velocity.
 struct EndMotion<T: Real> {
     p: Vector2<T>,
     v: Vector2<T>,
-    sc: (T, T),
+    rot: Rot2<T>,
     omega: T,
 }
 
@@ -101,7 +101,7 @@ impl System {
     }
 
     fn inertia_and_gravity<T: Real>(&self, out: &mut Evaluation<T>) {
-        let g = Vector2::new(T::zero(), T::cst(self.model.gravity));
+        let g = xz(T::zero(), T::cst(self.model.gravity));
         for (b, body) in self.model.bodies.iter().enumerate() {
             if body.mass == 0.0 && body.iyy == 0.0 {
                 continue;
@@ -136,12 +136,12 @@ impl System {
             CouplingEnd2::Support { support, point } => {
                 let s = &self.model.supports[support];
                 let [u, ud] = channels[s.channel];
-                let rest = cv(s.frame.apply(point));
-                let rho = rotate(u[2].sin_cos(), rest);
+                let rest = constant(s.frame.apply(point));
+                let rho = Rot2::new(u[2]).apply(rest);
                 EndMotion {
-                    p: rho + Vector2::new(u[0], u[1]),
-                    v: Vector2::new(ud[0], ud[1]) + perp(rho) * ud[2],
-                    sc: (T::cst(s.frame.pitch) + u[2]).sin_cos(),
+                    p: rho + xz(u[0], u[1]),
+                    v: xz(ud[0], ud[1]) + perp(rho) * ud[2],
+                    rot: Rot2::new(T::cst(s.frame.pitch) + u[2]),
                     omega: ud[2],
                 }
             }
@@ -150,7 +150,7 @@ impl System {
                 EndMotion {
                     p,
                     v,
-                    sc: frames[body].sc,
+                    rot: frames[body].rot,
                     omega: frames[body].omega,
                 }
             }
@@ -168,7 +168,7 @@ impl System {
         let resolved = &self.couplings[i];
         let (pa, va, _) = out.frames[spec.a.body].point(spec.a.point);
         let b = self.end_motion(resolved.end, channels, &out.frames);
-        let (t, n) = axes(b.sc);
+        let (t, n) = (b.rot.x_axis(), b.rot.z_axis());
         let (d, dd) = (pa - b.p, va - b.v);
         let dn = n.dot(&d) - T::cst(resolved.rest[0]);
         let dt = t.dot(&d) - T::cst(resolved.rest[1]);
@@ -227,9 +227,9 @@ impl System {
 #[derive(Debug, Clone, Default)]
 pub struct Placement {
     /// Body frames (origin x, z in the seat frame, m; pitch, rad), in `model.bodies` order.
-    pub bodies: Vec<crate::model::Pose2>,
+    pub bodies: Vec<Pose2>,
     /// Support frames, moved by their channels, in `model.supports` order.
-    pub supports: Vec<crate::model::Pose2>,
+    pub supports: Vec<Pose2>,
     /// Coupling end points (a, b) in the seat frame (m), in `model.couplings` order.
     pub couplings: Vec<([f64; 2], [f64; 2])>,
 }
@@ -242,20 +242,14 @@ impl System {
         let mut frames = Vec::new();
         forward(&self.model, Coordinates { q, qd: &z, qdd: &z }, &mut frames);
         let channels = self.channel_motion(InputMotion { u, ud: &zu });
-        let pose = |p: Vector2<f64>, theta: f64| crate::model::Pose2 {
-            x: p.x,
-            z: p.y,
-            pitch: theta,
-        };
         let supports = self
             .model
             .supports
             .iter()
             .map(|s| {
                 let [u, _] = channels[s.channel];
-                let o =
-                    rotate(u[2].sin_cos(), cv([s.frame.x, s.frame.z])) + Vector2::new(u[0], u[1]);
-                pose(o, s.frame.pitch + u[2])
+                let o = Rot2::new(u[2]).apply(constant([s.frame.x, s.frame.z])) + xz(u[0], u[1]);
+                Pose2::at(o, s.frame.pitch + u[2])
             })
             .collect();
         let couplings = self
@@ -266,11 +260,11 @@ impl System {
             .map(|(c, r)| {
                 let (pa, _, _) = frames[c.a.body].point(c.a.point);
                 let b = self.end_motion(r.end, &channels, &frames);
-                ([pa.x, pa.y], [b.p.x, b.p.y])
+                (to_array(pa), to_array(b.p))
             })
             .collect();
         Placement {
-            bodies: frames.iter().map(|f| pose(f.p, f.theta)).collect(),
+            bodies: frames.iter().map(FrameMotion::pose).collect(),
             supports,
             couplings,
         }

@@ -1,36 +1,13 @@
 //! Planar forward kinematics of the tree: positions, velocities and accelerations of every body frame,
 //! and the partial velocities (Jacobians) of points, generic over the scalar so they can be differentiated.
 //!
-//! Rotation convention: a vector r given in a frame with pitch θ is `R(θ) r` in the seat frame, with
-//! R(θ)[x, z] = [cos θ·x + sin θ·z, −sin θ·x + cos θ·z] (positive pitch tips +z towards +x). The rate of
-//! a rotating vector w is ω·perp(w) with perp(w) = (w_z, −w_x), i.e. ω ŷ × w.
+//! Axes, the pitch rotation R(θ) and perp are those of [`crate::planar`] (positive pitch tips +z towards
+//! +x; a vector turning at ω about +y changes at ω·perp(w)).
 
 use nalgebra::Vector2;
 
-use super::dual::Real;
 use crate::model::{Attachment, DofKind, Model, RootCoordinate};
-
-/// `R(θ) r`, given sin θ and cos θ.
-pub fn rotate<T: Real>(sc: (T, T), r: Vector2<T>) -> Vector2<T> {
-    let (s, c) = sc;
-    Vector2::new(c * r.x + s * r.y, c * r.y - s * r.x)
-}
-
-/// `perp(w) = (w_z, −w_x)`: the rate of a vector turning at unit angular velocity about +y.
-pub fn perp<T: Real>(w: Vector2<T>) -> Vector2<T> {
-    Vector2::new(w.y, -w.x)
-}
-
-/// Unit x and z axes of a frame with pitch θ, in the seat frame.
-pub fn axes<T: Real>(sc: (T, T)) -> (Vector2<T>, Vector2<T>) {
-    let (s, c) = sc;
-    (Vector2::new(c, -s), Vector2::new(s, c))
-}
-
-/// Converts a constant planar point.
-pub fn cv<T: Real>(p: [f64; 2]) -> Vector2<T> {
-    Vector2::new(T::cst(p[0]), T::cst(p[1]))
-}
+use crate::planar::{constant, perp, xz, Pose2, Real, Rot2};
 
 /// The motion of one body frame in the seat frame.
 #[derive(Debug, Clone, Copy)]
@@ -41,10 +18,10 @@ pub struct FrameMotion<T: Real> {
     pub v: Vector2<T>,
     /// Origin acceleration (m/s²).
     pub a: Vector2<T>,
-    /// Absolute pitch (rad), its sine and cosine.
+    /// Absolute pitch (rad).
     pub theta: T,
-    /// (sin θ, cos θ).
-    pub sc: (T, T),
+    /// R(θ), the frame's rotation into the seat frame.
+    pub rot: Rot2<T>,
     /// Angular velocity about +y (rad/s).
     pub omega: T,
     /// Angular acceleration about +y (rad/s²).
@@ -56,7 +33,12 @@ pub struct FrameMotion<T: Real> {
 impl<T: Real> FrameMotion<T> {
     /// World offset of a body-fixed point r from the frame origin.
     pub fn offset(&self, r: [f64; 2]) -> Vector2<T> {
-        rotate(self.sc, cv(r))
+        self.rot.apply(constant(r))
+    }
+
+    /// The frame's pose (origin and pitch) in the seat frame.
+    pub fn pose(&self) -> Pose2<T> {
+        Pose2::at(self.p, self.theta)
     }
 
     /// Position, velocity and acceleration of a body-fixed point r.
@@ -94,7 +76,7 @@ pub fn forward<T: Real>(model: &Model, c: Coordinates<T>, frames: &mut Vec<Frame
                 dof,
             } => {
                 let pf = frames[parent];
-                let w = rotate(pf.sc, Vector2::new(T::cst(origin.x), T::cst(origin.z)));
+                let w = pf.rot.apply(constant([origin.x, origin.z]));
                 let base_theta = pf.theta + T::cst(origin.pitch);
                 let (q, qd, qdd) = (c.q[dof], c.qd[dof], c.qdd[dof]);
                 match model.dofs[dof].kind {
@@ -109,7 +91,7 @@ pub fn forward<T: Real>(model: &Model, c: Coordinates<T>, frames: &mut Vec<Frame
                             v: pf.v + perp(w) * pf.omega,
                             a: pf.a + perp(w) * pf.alpha - w * (pf.omega * pf.omega),
                             theta,
-                            sc: theta.sin_cos(),
+                            rot: Rot2::new(theta),
                             omega: pf.omega + s * qd,
                             alpha: pf.alpha + s * qdd,
                             axis: Vector2::zeros(),
@@ -132,11 +114,11 @@ fn root_motion<T: Real>(root: [RootCoordinate; 3], c: Coordinates<T>) -> FrameMo
     let (z, zd, zdd) = get(1);
     let (th, thd, thdd) = get(2);
     FrameMotion {
-        p: Vector2::new(x, z),
-        v: Vector2::new(xd, zd),
-        a: Vector2::new(xdd, zdd),
+        p: xz(x, z),
+        v: xz(xd, zd),
+        a: xz(xdd, zdd),
         theta: th,
-        sc: th.sin_cos(),
+        rot: Rot2::new(th),
         omega: thd,
         alpha: thdd,
         axis: Vector2::zeros(),
@@ -152,8 +134,8 @@ fn prismatic<T: Real>(
     qd: T,
     qdd: T,
 ) -> FrameMotion<T> {
-    let sc = theta.sin_cos();
-    let e = rotate(sc, cv(axis));
+    let rot = Rot2::new(theta);
+    let e = rot.apply(constant(axis));
     let w = w + e * q;
     let two = T::cst(2.0);
     FrameMotion {
@@ -163,7 +145,7 @@ fn prismatic<T: Real>(
             + perp(e) * (two * pf.omega * qd)
             + e * qdd,
         theta,
-        sc,
+        rot,
         omega: pf.omega,
         alpha: pf.alpha,
         axis: e,
@@ -230,7 +212,7 @@ pub fn levers(model: &Model) -> Vec<Vec<(usize, Lever)>> {
 /// ∂p/∂q_j of a world point p fixed in a body moved by `lever`, and the body's ∂θ/∂q_j.
 pub fn partial<T: Real>(lever: Lever, p: Vector2<T>, frames: &[FrameMotion<T>]) -> (Vector2<T>, T) {
     match lever {
-        Lever::Translation(d) => (cv(d), T::zero()),
+        Lever::Translation(d) => (constant(d), T::zero()),
         Lever::Rotation { body, sign } => (perp(p - frames[body].p) * T::cst(sign), T::cst(sign)),
         Lever::Slide { body } => (frames[body].axis, T::zero()),
     }

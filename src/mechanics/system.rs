@@ -9,6 +9,7 @@ use super::forces::{ContactLaw, Evaluation, InputMotion};
 use super::kinematics::{forward, levers, Coordinates, FrameMotion, Lever};
 use super::{spring_law, MechanicsError};
 use crate::model::{CouplingEnd, Model, Preload};
+use crate::planar::to_array;
 
 /// A coupling's `b` end with its point resolved (in the support or body frame).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -118,19 +119,16 @@ impl System {
                 let (pa, _, _) = frames[c.a.body].point(c.a.point);
                 let end = match c.b {
                     CouplingEnd::Support { support, point } => {
-                        let f = model.supports[support].frame;
-                        let local =
-                            point.unwrap_or_else(|| inverse_apply(f.x, f.z, f.pitch, [pa.x, pa.y]));
+                        let frame = model.supports[support].frame;
+                        let local = point.unwrap_or_else(|| frame.apply_inverse(to_array(pa)));
                         CouplingEnd2::Support {
                             support,
                             point: local,
                         }
                     }
                     CouplingEnd::Body { body, point } => {
-                        let fb = &frames[body];
-                        let local = point.unwrap_or_else(|| {
-                            inverse_apply(fb.p.x, fb.p.y, fb.theta, [pa.x, pa.y])
-                        });
+                        let frame = frames[body].pose();
+                        let local = point.unwrap_or_else(|| frame.apply_inverse(to_array(pa)));
                         CouplingEnd2::Body { body, point: local }
                     }
                 };
@@ -338,11 +336,4 @@ impl System {
         svd.solve(b, tol)
             .map_err(|_| MechanicsError::Unsupported { dofs: vec![] })
     }
-}
-
-/// The point p (seat frame) in a frame with origin (x, z) and pitch θ: Rᵀ(θ)(p − o).
-fn inverse_apply(x: f64, z: f64, pitch: f64, p: [f64; 2]) -> [f64; 2] {
-    let (s, c) = pitch.sin_cos();
-    let (dx, dz) = (p[0] - x, p[1] - z);
-    [c * dx - s * dz, s * dx + c * dz]
 }

@@ -6,9 +6,10 @@ use std::path::{Path, PathBuf};
 
 use super::error::{name_list, LoadError};
 use super::posture::{DirectionSpec, PostureFile, PreloadSpec, SpringSpec, SCHEMA_VERSION};
-use super::urdf::{Pose2, UrdfJointKind, UrdfTree};
+use super::urdf::{UrdfJointKind, UrdfTree};
 use super::yaml_index::YamlIndex;
 use super::*;
+use crate::planar::Pose2;
 
 /// Errors in the posture file, located through the line index.
 struct Posture<'a> {

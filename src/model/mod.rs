@@ -15,7 +15,10 @@ mod build;
 use std::path::{Path, PathBuf};
 
 pub use error::{LoadError, Location};
-pub use urdf::{Geometry, Pose2, Visual};
+pub use urdf::{Geometry, Visual};
+
+/// Planar poses are defined with the pitch rotation in [`crate::planar`]; the model stores them.
+pub use crate::planar::Pose2;
 
 /// A planar direction in the seat frame (ISO 2631-1 basicentric axes).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

@@ -8,6 +8,7 @@ use std::collections::{HashMap, HashSet};
 use std::path::Path;
 
 use super::error::{name_list, LoadError};
+use crate::planar::Pose2;
 
 /// Tolerance for "this axis component is zero" / "this angle is zero" in URDF numbers.
 const PLANAR_TOLERANCE: f64 = 1e-9;
@@ -23,42 +24,6 @@ pub(crate) const MAX_MASS: f64 = 1e6;
 pub(crate) const MAX_INERTIA: f64 = 1e6;
 /// Largest magnitude of other URDF numbers (axes, limits, colours): they only need to stay finite.
 const MAX_GENERIC: f64 = 1e12;
-
-/// A planar pose: position (x, z) and pitch (rad) of a child frame in its parent frame.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Pose2 {
-    /// Position x, z (m).
-    pub x: f64,
-    /// Position z (m).
-    pub z: f64,
-    /// Pitch about +y (rad), positive tips +z towards +x.
-    pub pitch: f64,
-}
-
-impl Pose2 {
-    /// The identity pose.
-    pub const IDENTITY: Pose2 = Pose2 {
-        x: 0.0,
-        z: 0.0,
-        pitch: 0.0,
-    };
-
-    /// Maps a point given in this frame into the parent frame.
-    pub fn apply(&self, p: [f64; 2]) -> [f64; 2] {
-        let (s, c) = self.pitch.sin_cos();
-        [self.x + c * p[0] + s * p[1], self.z - s * p[0] + c * p[1]]
-    }
-
-    /// `self ∘ other`: the pose of a frame given in `self`'s frame, expressed in `self`'s parent.
-    pub fn compose(&self, other: &Pose2) -> Pose2 {
-        let [x, z] = self.apply([other.x, other.z]);
-        Pose2 {
-            x,
-            z,
-            pitch: self.pitch + other.pitch,
-        }
-    }
-}
 
 /// Visual geometry, as URDF gives it (the recording draws boxes, cylinders and spheres).
 #[derive(Debug, Clone, PartialEq)]

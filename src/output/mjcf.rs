@@ -22,6 +22,7 @@ use std::fmt::Write as _;
 use crate::mechanics::system::CouplingEnd2;
 use crate::mechanics::System;
 use crate::model::{Attachment, DofKind, RootCoordinate};
+use crate::planar::{constant, to_array, Rot2};
 
 /// Distance (m) from each coupling end to its tendon's far site.
 pub const TENDON_LENGTH: f64 = 10.0;
@@ -41,9 +42,9 @@ impl Default for MjcfOptions {
     }
 }
 
+/// `R(θ) r` for a stored point or axis `[x, z]` (the rotation of [`crate::planar`]).
 fn rot(theta: f64, r: [f64; 2]) -> [f64; 2] {
-    let (s, c) = theta.sin_cos();
-    [c * r[0] + s * r[1], -s * r[0] + c * r[1]]
+    to_array(Rot2::new(theta).apply(constant(r)))
 }
 
 fn quat(theta: f64) -> String {
