@@ -28,7 +28,7 @@ use rapier3d_f64::prelude::{
 };
 
 use super::trajectory::{Sample, Trajectory};
-use crate::mechanics::system::CouplingEnd2;
+use crate::mechanics::system::ResolvedEnd;
 use crate::mechanics::System;
 use crate::model::{Attachment, DofKind, RootCoordinate};
 use crate::planar::{perp, xz, Planar, Pose2, Rot2};
@@ -459,7 +459,7 @@ impl<'a> Engine<'a> {
             let (pa, va) = frames[spec.a.body].point(spec.a.point);
             // b's point, its velocity, b's pitch and angular velocity.
             let (pb, vb, theta_b, omega_b) = match resolved.end {
-                CouplingEnd2::Support { support, point } => {
+                ResolvedEnd::Support { support, point } => {
                     let s = &model.supports[support];
                     let [cu, cud] = ch[s.channel];
                     let rest = s.frame.apply(point);
@@ -471,7 +471,7 @@ impl<'a> Engine<'a> {
                         cud[2],
                     )
                 }
-                CouplingEnd2::Body { body, point } => {
+                ResolvedEnd::Body { body, point } => {
                     let f = frames[body];
                     let (p, v) = f.point(point);
                     (p, v, f.theta, f.omega)
@@ -495,11 +495,11 @@ impl<'a> Engine<'a> {
             let rb = &mut self.world.bodies[self.handles[spec.a.body]];
             rb.add_force_at_point(v3(-f), v3(pa), false);
             match resolved.end {
-                CouplingEnd2::Support { support, .. } => {
+                ResolvedEnd::Support { support, .. } => {
                     out.support[support][0] -= f.x();
                     out.support[support][1] -= f.z();
                 }
-                CouplingEnd2::Body { body, .. } => {
+                ResolvedEnd::Body { body, .. } => {
                     // The reaction at B, and the moment of b's turning axes (from the potential).
                     let rb = &mut self.world.bodies[self.handles[body]];
                     rb.add_force_at_point(v3(f), v3(pb), false);

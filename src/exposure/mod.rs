@@ -18,11 +18,13 @@ pub mod filter;
 pub mod metrics;
 pub mod record;
 pub mod seat;
+pub mod sections;
 pub mod third_octave;
 pub mod weighting;
 
 pub use evaluate::{evaluate_record, ExposureReport, ExposureRequest, SeatSpec, SignalSpec};
-pub use filter::{DigitalDesign, WeightingFilter};
+pub use filter::WeightingFilter;
+pub use sections::DigitalDesign;
 pub use metrics::{MetricsAccumulator, SignalMetrics};
 pub use record::{RecordError, RecordReader};
 pub use seat::{seat_from_frf, seat_from_frf_bands, seat_from_rms};

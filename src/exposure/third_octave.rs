@@ -10,7 +10,7 @@ use std::io::{self, Write};
 
 use nalgebra::Complex;
 
-use super::filter::{bilinear_with_constant, AnalogSection, Biquad};
+use super::sections::{bilinear_with_constant, AnalogSection, Biquad};
 
 /// Lowest band index n (centre 10^(n/10) Hz = 0.1 Hz).
 pub const FIRST_BAND: i32 = -10;

@@ -10,7 +10,7 @@ use std::sync::OnceLock;
 
 use nalgebra::Complex;
 
-use super::filter::AnalogSection;
+use super::sections::AnalogSection;
 
 /// The weighting parameters as shipped (ISO 2631-1 table 3, ISO 8041), embedded so the binary is self-contained.
 const PARAMETERS_CSV: &str = include_str!("../../data/iso8041/parameters.csv");

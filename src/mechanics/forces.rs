@@ -11,7 +11,7 @@ use nalgebra::Vector2;
 
 use super::kinematics::{forward, partial, Coordinates, FrameMotion};
 use super::spring_law::elastic_force;
-use super::system::{CouplingEnd2, System};
+use super::system::{ResolvedEnd, System};
 use crate::planar::{constant, perp, to_array, xz, Pose2, Real, Rot2};
 
 /// Prescribed input motion: displacement and velocity of every model input (seat frame; m, rad).
@@ -128,12 +128,12 @@ impl System {
 
     fn end_motion<T: Real>(
         &self,
-        end: CouplingEnd2,
+        end: ResolvedEnd,
         channels: &[[[T; 3]; 2]],
         frames: &[FrameMotion<T>],
     ) -> EndMotion<T> {
         match end {
-            CouplingEnd2::Support { support, point } => {
+            ResolvedEnd::Support { support, point } => {
                 let s = &self.model.supports[support];
                 let [u, ud] = channels[s.channel];
                 let rest = constant(s.frame.apply(point));
@@ -145,7 +145,7 @@ impl System {
                     omega: ud[2],
                 }
             }
-            CouplingEnd2::Body { body, point } => {
+            ResolvedEnd::Body { body, point } => {
                 let (p, v, _) = frames[body].point(point);
                 EndMotion {
                     p,
@@ -201,14 +201,14 @@ impl System {
             out.residual[j] += fnorm * n.dot(&jp) + fshear * t.dot(&jp);
         }
         match resolved.end {
-            CouplingEnd2::Body { body, .. } => {
+            ResolvedEnd::Body { body, .. } => {
                 for &(j, lever) in &self.levers[body] {
                     let (jp, jt) = partial(lever, b.p, &out.frames);
                     out.residual[j] += fnorm * (perp(n).dot(&d) * jt - n.dot(&jp))
                         + fshear * (perp(t).dot(&d) * jt - t.dot(&jp));
                 }
             }
-            CouplingEnd2::Support { support, .. } => {
+            ResolvedEnd::Support { support, .. } => {
                 out.support_forces[support] -= n * fnorm + t * fshear;
             }
         }

@@ -3,6 +3,7 @@
 
 pub mod dual;
 pub mod energy;
+pub mod equilibrium;
 pub mod forces;
 pub mod kinematics;
 pub mod spring_law;
@@ -11,7 +12,7 @@ pub mod tangent;
 
 pub use forces::{ContactLaw, CouplingState, Evaluation, InputMotion, Placement};
 pub use kinematics::Coordinates;
-pub use system::System;
+pub use system::{ResolvedCoupling, ResolvedEnd, System};
 pub use tangent::Tangent;
 
 /// Why a model has no static equilibrium.

@@ -19,7 +19,7 @@
 
 use std::fmt::Write as _;
 
-use crate::mechanics::system::CouplingEnd2;
+use crate::mechanics::system::ResolvedEnd;
 use crate::mechanics::System;
 use crate::model::{Attachment, DofKind, RootCoordinate};
 use crate::planar::{constant, to_array, Rot2};
@@ -102,8 +102,8 @@ pub fn to_mjcf(sys: &System, opts: &MjcfOptions) -> Result<String, String> {
         let d = [pa[0] - pb[0], pa[1] - pb[1]];
         // b's axes (seat frame) at the equilibrium.
         let theta_b = match r.end {
-            CouplingEnd2::Support { support, .. } => placement.supports[support].pitch,
-            CouplingEnd2::Body { body, .. } => placement.bodies[body].pitch,
+            ResolvedEnd::Support { support, .. } => placement.supports[support].pitch,
+            ResolvedEnd::Body { body, .. } => placement.bodies[body].pitch,
         };
         let n = rot(theta_b, [0.0, 1.0]);
         let t = rot(theta_b, [1.0, 0.0]);
@@ -116,7 +116,7 @@ pub fn to_mjcf(sys: &System, opts: &MjcfOptions) -> Result<String, String> {
             }
             let site = format!("{cn}_{tag}");
             match r.end {
-                CouplingEnd2::Support { support, point } => {
+                ResolvedEnd::Support { support, point } => {
                     let s = &m.supports[support];
                     let p = rot(s.frame.pitch, point);
                     let w = [
@@ -125,7 +125,7 @@ pub fn to_mjcf(sys: &System, opts: &MjcfOptions) -> Result<String, String> {
                     ];
                     channel_sites[s.channel].push((site.clone(), w));
                 }
-                CouplingEnd2::Body { body, point } => {
+                ResolvedEnd::Body { body, point } => {
                     let w = [
                         point[0] - TENDON_LENGTH * axis_local[0],
                         point[1] - TENDON_LENGTH * axis_local[1],

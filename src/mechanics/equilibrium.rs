@@ -1,0 +1,297 @@
+//! Building a [`System`]: the couplings' free ends resolved, spring rest positions placed (relaxed in the
+//! posture, or preloaded so the posture is the equilibrium: `preload: hold`) and the static equilibrium
+//! solved (Newton with the exact tangent: `preload: free`).
+
+use nalgebra::{DMatrix, DVector};
+
+use super::dual::{seeded, Dual};
+use super::forces::{ContactLaw, Evaluation, InputMotion};
+use super::kinematics::{forward, levers, Coordinates, FrameMotion};
+use super::system::{ResolvedCoupling, ResolvedEnd, System};
+use super::{spring_law, MechanicsError};
+use crate::model::{CouplingEnd, Model, Preload};
+use crate::planar::to_array;
+
+/// Newton iterations allowed for `preload: free`.
+const MAX_NEWTON: usize = 100;
+
+impl System {
+    /// Resolves the model's couplings, places the spring rest positions and solves the static equilibrium.
+    pub fn new(model: Model) -> Result<System, MechanicsError> {
+        let levers = levers(&model);
+        let mut sys = System {
+            joint_rest: Vec::new(),
+            couplings: Vec::new(),
+            levers,
+            equilibrium: model.posture.clone(),
+            model,
+        };
+        sys.joint_rest = sys
+            .model
+            .joint_springs
+            .iter()
+            .map(|s| sys.model.posture[s.dof])
+            .collect();
+        sys.resolve_couplings();
+        match sys.model.preload {
+            Preload::Hold => sys.place_preloads()?,
+            Preload::Free => sys.equilibrium = sys.settle()?,
+        }
+        Ok(sys)
+    }
+
+    /// The same body and springs (rest positions kept) under another gravitational acceleration, settled
+    /// into its new static equilibrium. Quasi-static vertical acceleration a of every support is
+    /// equivalent to gravity g + a, so this gives the exact low-frequency limit of the apparent masses.
+    pub fn with_gravity(&self, gravity: f64) -> Result<System, MechanicsError> {
+        let mut sys = self.clone();
+        sys.model.gravity = gravity;
+        sys.equilibrium = sys.settle_from(&self.equilibrium)?;
+        Ok(sys)
+    }
+
+    /// Body frames at the posture.
+    fn posture_frames(&self) -> Vec<FrameMotion<f64>> {
+        let z = vec![0.0; self.model.ndof()];
+        let mut frames = Vec::new();
+        forward(
+            &self.model,
+            Coordinates {
+                q: &self.model.posture,
+                qd: &z,
+                qdd: &z,
+            },
+            &mut frames,
+        );
+        frames
+    }
+
+    /// Default `b` points (where a's point is in the posture) and relaxed rest deflections.
+    fn resolve_couplings(&mut self) {
+        let frames = self.posture_frames();
+        let model = &self.model;
+        self.couplings = model
+            .couplings
+            .iter()
+            .map(|c| {
+                let (pa, _, _) = frames[c.a.body].point(c.a.point);
+                let end = match c.b {
+                    CouplingEnd::Support { support, point } => {
+                        let frame = model.supports[support].frame;
+                        let local = point.unwrap_or_else(|| frame.apply_inverse(to_array(pa)));
+                        ResolvedEnd::Support {
+                            support,
+                            point: local,
+                        }
+                    }
+                    CouplingEnd::Body { body, point } => {
+                        let frame = frames[body].pose();
+                        let local = point.unwrap_or_else(|| frame.apply_inverse(to_array(pa)));
+                        ResolvedEnd::Body { body, point: local }
+                    }
+                };
+                ResolvedCoupling {
+                    end,
+                    rest: [0.0; 2],
+                }
+            })
+            .collect();
+        let state = self.static_evaluation(&self.model.posture.clone());
+        for (c, s) in self.couplings.iter_mut().zip(&state.couplings) {
+            c.rest = [s.normal_deflection, s.shear_deflection];
+        }
+    }
+
+    /// The residual and forces at rest in configuration q (no motion, inputs at rest).
+    pub fn static_evaluation(&self, q: &[f64]) -> Evaluation<f64> {
+        let z = vec![0.0; self.model.ndof()];
+        let zu = vec![0.0; self.model.inputs.len()];
+        let mut out = Evaluation::default();
+        self.evaluate(
+            Coordinates { q, qd: &z, qdd: &z },
+            InputMotion { u: &zu, ud: &zu },
+            ContactLaw::Bilateral,
+            &mut out,
+        );
+        out
+    }
+
+    /// Static residual at q and its exact Jacobian ∂r/∂q, with the Jacobian of every spring deflection
+    /// (joint springs first, then each coupling's normal and shear).
+    fn static_tangent(&self, q: &[f64]) -> (DVector<f64>, DMatrix<f64>, DMatrix<f64>) {
+        let n = self.model.ndof();
+        let ns = self.model.joint_springs.len() + 2 * self.couplings.len();
+        let mut k = DMatrix::zeros(n, n);
+        let mut g = DMatrix::zeros(ns, n);
+        let z = vec![Dual::default(); n];
+        let zu = vec![Dual::default(); self.model.inputs.len()];
+        let mut out = Evaluation::default();
+        let mut r = DVector::zeros(n);
+        for j in 0..n {
+            let qj = seeded(q, j);
+            self.evaluate(
+                Coordinates {
+                    q: &qj,
+                    qd: &z,
+                    qdd: &z,
+                },
+                InputMotion { u: &zu, ud: &zu },
+                ContactLaw::Bilateral,
+                &mut out,
+            );
+            for i in 0..n {
+                k[(i, j)] = out.residual[i].du;
+                r[i] = out.residual[i].re;
+            }
+            for (s, spring) in self.model.joint_springs.iter().enumerate() {
+                g[(s, j)] = (spring.dof == j) as u8 as f64;
+            }
+            let off = self.model.joint_springs.len();
+            for (c, st) in out.couplings.iter().enumerate() {
+                g[(off + 2 * c, j)] = st.normal_deflection.du;
+                g[(off + 2 * c + 1, j)] = st.shear_deflection.du;
+            }
+        }
+        (r, k, g)
+    }
+
+    /// The springs, in the order of [`Self::static_tangent`]'s Jacobian.
+    fn springs(&self) -> Vec<crate::model::Spring> {
+        let joints = self.model.joint_springs.iter().map(|s| s.spring);
+        let couplings = self
+            .model
+            .couplings
+            .iter()
+            .flat_map(|c| [c.normal, c.shear]);
+        joints.chain(couplings).collect()
+    }
+
+    /// `preload: hold`. The body, springs relaxed in the posture, would sag by Δ under gravity; solving
+    /// that elastic problem with the springs' own stiffness at the posture geometry, K_s Δ = −r(q₀), gives
+    /// the share each spring carries (k·∂δ/∂q·Δ). The rest positions are then moved so the springs carry
+    /// exactly that in the posture, which makes the posture the equilibrium (to round-off).
+    fn place_preloads(&mut self) -> Result<(), MechanicsError> {
+        let q0 = self.model.posture.clone();
+        let (r, _, g) = self.static_tangent(&q0);
+        // Springs marked `preload: false` take no share: they stay out of the elastic problem.
+        let k = DMatrix::from_diagonal(&DVector::from_vec(
+            self.springs()
+                .iter()
+                .map(|s| if s.preload { s.stiffness } else { 0.0 })
+                .collect(),
+        ));
+        let ks = g.transpose() * &k * &g;
+        let delta = self.solve_supported(&ks, &(-&r))?;
+        let e = &g * &delta;
+        // Each spring carries k₀·∇δ·Δ (k₀ its stiffness at zero deflection); a nonlinear law reaches that
+        // force at another deflection, found by inverting it.
+        let model = &self.model;
+        let deflection = |name: String, spring: &crate::model::Spring, share: f64| {
+            if spring.stiffness == 0.0 || !spring.preload {
+                return Ok(0.0);
+            }
+            let force = spring.stiffness * share;
+            spring_law::deflection_for(model, spring, force).ok_or(
+                MechanicsError::PreloadBeyondLaw {
+                    spring: name,
+                    force,
+                },
+            )
+        };
+        let nj = self.joint_rest.len();
+        let mut joint_rest = self.joint_rest.clone();
+        for (s, rest) in joint_rest.iter_mut().enumerate() {
+            let js = &model.joint_springs[s];
+            *rest -= deflection(model.dofs[js.dof].name.clone(), &js.spring, e[s])?;
+        }
+        let mut couplings = self.couplings.clone();
+        for (c, coupling) in couplings.iter_mut().enumerate() {
+            let spec = &model.couplings[c];
+            coupling.rest[0] -=
+                deflection(format!("{}.normal", spec.name), &spec.normal, e[nj + 2 * c])?;
+            coupling.rest[1] -= deflection(
+                format!("{}.shear", spec.name),
+                &spec.shear,
+                e[nj + 2 * c + 1],
+            )?;
+        }
+        self.joint_rest = joint_rest;
+        self.couplings = couplings;
+        self.equilibrium = q0;
+        Ok(())
+    }
+
+    /// `preload: free`: Newton iterations from the posture with the exact tangent, halving the step while
+    /// it does not reduce the residual.
+    fn settle(&self) -> Result<Vec<f64>, MechanicsError> {
+        self.settle_from(&self.model.posture)
+    }
+
+    fn settle_from(&self, start: &[f64]) -> Result<Vec<f64>, MechanicsError> {
+        let mut q = DVector::from_column_slice(start);
+        let scale = self.model.total_mass() * self.model.gravity.max(1.0);
+        let tol = 1e-10 * scale;
+        let mut last = f64::INFINITY;
+        for _ in 0..MAX_NEWTON {
+            let (r, k, _) = self.static_tangent(q.as_slice());
+            let norm = r.amax();
+            last = norm;
+            if norm <= tol {
+                return Ok(q.as_slice().to_vec());
+            }
+            let step = self.solve_supported(&k, &(-&r))?;
+            let mut t = 1.0;
+            loop {
+                let trial = &q + &step * t;
+                let rn =
+                    DVector::from_vec(self.static_evaluation(trial.as_slice()).residual).amax();
+                if rn < norm || t < 1e-6 {
+                    q = trial;
+                    break;
+                }
+                t *= 0.5;
+            }
+        }
+        Err(MechanicsError::NotConverged {
+            iterations: MAX_NEWTON,
+            residual: last,
+        })
+    }
+
+    /// Solves K x = b, or explains which coordinates nothing holds when K is singular.
+    fn solve_supported(
+        &self,
+        k: &DMatrix<f64>,
+        b: &DVector<f64>,
+    ) -> Result<DVector<f64>, MechanicsError> {
+        // Models built in code (fits, variants) bypass the loader's checks: never hand nalgebra's SVD a
+        // non-finite or empty matrix (it would not terminate or would panic).
+        if k.nrows() == 0 || !k.iter().chain(b.iter()).all(|x| x.is_finite()) {
+            return Err(MechanicsError::NonFinite);
+        }
+        let svd = nalgebra::SVD::try_new(k.clone(), true, true, f64::EPSILON, 10_000)
+            .ok_or(MechanicsError::NonFinite)?;
+        let smax = svd.singular_values.max();
+        let tol = smax * 1e-12;
+        if let Some((i, _)) = svd
+            .singular_values
+            .iter()
+            .enumerate()
+            .find(|(_, s)| **s <= tol)
+        {
+            let v = svd
+                .v_t
+                .as_ref()
+                .map(|vt| vt.row(i).transpose())
+                .unwrap_or_else(|| DVector::zeros(k.ncols()));
+            let vmax = v.amax();
+            let free: Vec<String> = (0..v.len())
+                .filter(|&j| v[j].abs() > 0.1 * vmax)
+                .map(|j| self.model.dofs[j].name.clone())
+                .collect();
+            return Err(MechanicsError::Unsupported { dofs: free });
+        }
+        svd.solve(b, tol)
+            .map_err(|_| MechanicsError::Unsupported { dofs: vec![] })
+    }
+}
