@@ -3,9 +3,11 @@
 use std::path::PathBuf;
 
 use anyhow::bail;
-use seatdyn::analysis::{frequencies, frequency_response, linearise, Method};
+use seatdyn::analysis::{frequencies, frequency_response, linearise};
 use seatdyn::model::Model;
 use seatdyn::output::frf_csv::write_frf_csv;
+
+use super::choices::MethodArg;
 
 /// Default grid: 0.5–20 Hz, the band of whole-body vibration studies, 200 points per log spacing.
 pub const DEFAULT_GRID: &str = "0.5:20:200";
@@ -34,9 +36,9 @@ pub struct FrfArgs {
     /// Inputs to evaluate, `channel:direction` (repeatable); all the posture's inputs when omitted.
     #[arg(long = "input")]
     pub inputs: Vec<String>,
-    /// Evaluation method: `auto` (modal unless the eigenbasis is ill-conditioned), `modal`, `direct`.
-    #[arg(long, default_value = "auto", value_parser = ["auto", "modal", "direct"])]
-    pub method: String,
+    /// Evaluation method of the linear FRF.
+    #[arg(long, value_enum, default_value_t = MethodArg::Auto)]
+    pub method: MethodArg,
     /// Estimate the FRF from a nonlinear time simulation instead (H1, Welch, with a `coherence` column),
     /// as a laboratory measures it: needs one `--excitation`, e.g. `seat:z=random(band=0.5:20,rms=1,seed=1)`.
     #[arg(long, requires = "excitation")]
@@ -66,16 +68,11 @@ pub fn run(args: &FrfArgs) -> anyhow::Result<()> {
     let sys = super::load_system(&args.posture)?;
     let freqs = grid(args)?;
     let inputs = inputs(&sys.model, &args.inputs)?;
-    let method = match args.method.as_str() {
-        "modal" => Method::Modal,
-        "direct" => Method::Direct,
-        _ => Method::Auto,
-    };
     if args.nonlinear {
         return measured(&sys, args, &freqs);
     }
     let lin = linearise(&sys);
-    let frf = frequency_response(&sys.model, &lin, &freqs, &inputs, method)?;
+    let frf = frequency_response(&sys.model, &lin, &freqs, &inputs, args.method.into())?;
     super::write_output(args.output.as_deref(), |w| write_frf_csv(&frf, w))
 }
 

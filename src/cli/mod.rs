@@ -2,6 +2,7 @@
 
 pub mod batch;
 pub mod check;
+pub mod choices;
 pub mod compare;
 pub mod export;
 pub mod exposure;

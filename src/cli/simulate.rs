@@ -5,8 +5,10 @@ use std::path::{Path, PathBuf};
 use seatdyn::analysis::excitation::Excitations;
 use seatdyn::analysis::integrator::{simulate, SimulationOptions};
 use seatdyn::analysis::trajectory::Trajectory;
-use seatdyn::mechanics::{ContactLaw, System};
+use seatdyn::mechanics::System;
 use seatdyn::output::trajectory_csv::write_trajectory_csv;
+
+use super::choices::{ContactArg, Engine};
 
 /// Simulate the nonlinear body in time (generalised-α, Newton with the exact Jacobian).
 ///
@@ -42,12 +44,12 @@ pub struct SimulateArgs {
     /// Numerical dissipation: spectral radius at infinity ρ∞ of the generalised-α method (1 = none).
     #[arg(long, default_value_t = 0.9)]
     pub rho_inf: f64,
-    /// Keep unilateral contacts closed (`bilateral`) instead of letting them lift off.
-    #[arg(long, default_value = "unilateral", value_parser = ["unilateral", "bilateral"])]
-    pub contact: String,
-    /// `seatdyn` (the project's own integrator) or `rapier` (rapier3d, an independent cross-check).
-    #[arg(long, default_value = "seatdyn", value_parser = ["seatdyn", "rapier"])]
-    pub engine: String,
+    /// Let unilateral contacts lift off, or keep them closed.
+    #[arg(long, value_enum, default_value_t = ContactArg::Unilateral)]
+    pub contact: ContactArg,
+    /// The time integrator.
+    #[arg(long, value_enum, default_value_t = Engine::Seatdyn)]
+    pub engine: Engine,
     /// Output CSV (written atomically); stdout when omitted.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
@@ -80,21 +82,16 @@ pub fn run_simulation(
     let exc = Excitations::parse(specs, &sys.model, Path::new("."))?;
     let duration = args.duration.or(exc.natural_duration()).unwrap_or(10.0);
     let input = |t: f64, u: &mut [f64], ud: &mut [f64], udd: &mut [f64]| exc.at(t, u, ud, udd);
-    let contact = if args.contact == "bilateral" {
-        ContactLaw::Bilateral
-    } else {
-        ContactLaw::Unilateral
-    };
     let opts = SimulationOptions {
         duration,
         dt: args.dt,
         output_every: args.output_every,
         rho_inf: args.rho_inf,
-        contact,
+        contact: args.contact.into(),
         adaptive: args.adaptive,
         ..Default::default()
     };
-    if args.engine == "rapier" {
+    if args.engine == Engine::Rapier {
         return Ok(seatdyn::analysis::rapier_engine::simulate_rapier(
             sys, &input, duration, args.dt, 8,
         )?);
