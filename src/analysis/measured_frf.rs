@@ -5,10 +5,66 @@
 
 use nalgebra::Complex;
 
+use super::excitation::Excitations;
 use super::frf::{quantities, QuantityKind};
+use super::integrator::{simulate, SimulationError, SimulationOptions};
 use super::spectral::{h1_estimate, SpectralError};
 use super::trajectory::Trajectory;
+use crate::mechanics::System;
 use crate::model::Model;
+
+/// How a laboratory-style FRF measurement is made: the run, and the H1 estimate from it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeasureOptions {
+    /// Simulated time (s).
+    pub duration: f64,
+    /// Time step (s) of the nonlinear integrator (its other options at their defaults).
+    pub dt: f64,
+    /// Initial time discarded as transient (s).
+    pub settle: f64,
+    /// Welch segment length (s): the frequency resolution is its inverse.
+    pub segment: f64,
+    /// The band kept (Hz).
+    pub band: (f64, f64),
+}
+
+/// Why a measurement could not be made.
+#[derive(Debug, Clone, thiserror::Error)]
+pub enum MeasureError {
+    /// Nothing to measure against: no input has a signal.
+    #[error("the excitation excites no input (give one `CHANNEL:DIR=KIND(...)`)")]
+    NoExcitation,
+    /// The nonlinear simulation failed.
+    #[error(transparent)]
+    Simulation(#[from] SimulationError),
+    /// The record is too short or the segment too long for an estimate.
+    #[error(transparent)]
+    Spectral(#[from] SpectralError),
+}
+
+/// "Excitation → simulate → H1": runs `sys` from its equilibrium under `exc` and estimates every
+/// quantity's FRF against the first excited input, as a laboratory measures it. `progress` is called
+/// with the simulated time (s).
+pub fn measure(
+    sys: &System,
+    exc: &Excitations,
+    opts: &MeasureOptions,
+    progress: &mut dyn FnMut(f64),
+) -> Result<MeasuredFrf, MeasureError> {
+    let input = exc
+        .signals()
+        .iter()
+        .position(|s| s.is_some())
+        .ok_or(MeasureError::NoExcitation)?;
+    let run = SimulationOptions {
+        duration: opts.duration,
+        dt: opts.dt,
+        ..Default::default()
+    };
+    let traj = simulate(sys, &|t, u, ud, udd| exc.at(t, u, ud, udd), &run, progress)?;
+    let (settle, segment, band) = (opts.settle, opts.segment, opts.band);
+    Ok(estimate(&sys.model, &traj, input, settle, segment, band)?)
+}
 
 /// An estimated FRF: one row per quantity (named as in [`super::frf`]), with coherence.
 #[derive(Debug, Clone)]

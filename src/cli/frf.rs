@@ -111,41 +111,28 @@ pub fn inputs(model: &Model, names: &[String]) -> anyhow::Result<Vec<usize>> {
 /// `--nonlinear`: simulate under the excitation and estimate H1 in the band of the frequency grid.
 fn measured(sys: &seatdyn::mechanics::System, args: &FrfArgs, freqs: &[f64]) -> anyhow::Result<()> {
     use seatdyn::analysis::excitation::Excitations;
-    use seatdyn::analysis::integrator::{simulate, SimulationOptions};
+    use seatdyn::analysis::measured_frf::{measure, MeasureOptions};
     let spec = args.excitation.clone().unwrap_or_default();
     let exc = Excitations::parse(
         std::slice::from_ref(&spec),
         &sys.model,
         std::path::Path::new("."),
     )?;
-    let Some(input) = exc.signals().iter().position(|s| s.is_some()) else {
-        bail!("`--excitation {spec}` excites no input");
-    };
-    let opts = SimulationOptions {
+    let opts = MeasureOptions {
         duration: args.duration,
         dt: args.dt,
-        ..Default::default()
+        settle: args.settle,
+        segment: args.segment,
+        band: (
+            freqs.iter().copied().fold(f64::INFINITY, f64::min),
+            freqs.iter().copied().fold(0.0, f64::max),
+        ),
     };
     let bar = super::progress_bar(args.duration);
-    let traj = simulate(
-        sys,
-        &|t, u, ud, udd| exc.at(t, u, ud, udd),
-        &opts,
-        &mut |t| bar.set_position((t * 1000.0) as u64),
-    )?;
+    let est = measure(sys, &exc, &opts, &mut |t| {
+        bar.set_position((t * 1000.0) as u64)
+    })?;
     bar.finish_and_clear();
-    let band = (
-        freqs.iter().copied().fold(f64::INFINITY, f64::min),
-        freqs.iter().copied().fold(0.0, f64::max),
-    );
-    let est = seatdyn::analysis::measured_frf::estimate(
-        &sys.model,
-        &traj,
-        input,
-        args.settle,
-        args.segment,
-        band,
-    )?;
     super::write_output(args.output.as_deref(), |w| {
         seatdyn::output::frf_csv::write_measured_csv(&est, w)
     })

@@ -8,9 +8,8 @@
 
 use super::peak::parabolic_peak;
 use super::checks::CheckResult;
-use crate::analysis::excitation::Excitations;
-use crate::analysis::integrator::{simulate, SimulationOptions};
-use crate::analysis::measured_frf::estimate;
+use crate::analysis::excitation::{Excitations, RandomVibration, Signal};
+use crate::analysis::measured_frf::{measure, MeasureError, MeasureOptions};
 use crate::mechanics::System;
 
 /// How the two laboratory runs are made.
@@ -65,26 +64,20 @@ pub fn resonance(sys: &System, test: &SofteningTest, rms: f64) -> Result<Resonan
     let input = model
         .find_input("seat:z")
         .ok_or("the posture has no input `seat:z`")?;
-    let spec = format!(
-        "seat:z=random(band={}:{},rms={rms},seed={})",
-        test.band.0, test.band.1, test.seed
-    );
-    let exc =
-        Excitations::parse(&[spec], model, std::path::Path::new(".")).map_err(|e| e.to_string())?;
-    let opts = SimulationOptions {
+    let vibration = RandomVibration::new(test.band, rms, test.seed);
+    let signal = Signal::random(&vibration).map_err(|e| e.to_string())?;
+    let exc = Excitations::single(model, input, signal);
+    let opts = MeasureOptions {
         duration: test.duration,
         dt: test.dt,
-        ..Default::default()
+        settle: test.settle,
+        segment: test.segment,
+        band: test.band,
     };
-    let traj = simulate(
-        sys,
-        &|t, u, ud, udd| exc.at(t, u, ud, udd),
-        &opts,
-        &mut |_| {},
-    )
-    .map_err(|e| format!("the simulation at {rms} m/s² failed: {e}"))?;
-    let est = estimate(model, &traj, input, test.settle, test.segment, test.band)
-        .map_err(|e| e.to_string())?;
+    let est = measure(sys, &exc, &opts, &mut |_| {}).map_err(|e| match e {
+        MeasureError::Simulation(e) => format!("the simulation at {rms} m/s² failed: {e}"),
+        other => other.to_string(),
+    })?;
     let q = est
         .names
         .iter()

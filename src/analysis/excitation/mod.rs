@@ -43,6 +43,77 @@ use crate::model::Model;
 /// Periods of the lowest frequency in a default ramp.
 const RAMP_PERIODS: f64 = 2.0;
 
+/// The unit of an input acceleration, for messages.
+const ACCELERATION_UNIT: &str = "m/s², rad/s² for pitch";
+
+/// Band-limited Gaussian random vibration given by value: what `random(band=A:B,rms=R,seed=S,...)` says
+/// (see the `random` module for the signal). For a program that builds its excitation itself rather
+/// than from a `--excitation` text.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RandomVibration {
+    /// The band (A, B) in Hz, 0 < A < B: every frequency of the record's grid in it has equal power.
+    pub band: (f64, f64),
+    /// The r.m.s. acceleration over a period (m/s², rad/s² for a pitch input).
+    pub rms: f64,
+    /// Seed of the random phases: the same seed gives the same signal shape at any rms.
+    pub seed: u64,
+    /// Length of the signal (s), ramped out at its end; endless (repeating every
+    /// [`RANDOM_DEFAULT_PERIOD`] s) when `None`.
+    pub duration: Option<f64>,
+    /// Length of the ramp from rest (s); two periods of the band's lowest frequency when `None`.
+    pub ramp: Option<f64>,
+}
+
+impl RandomVibration {
+    /// Endless random vibration over `band` (Hz) of `rms` m/s² from `seed`, with the default ramp.
+    pub fn new(band: (f64, f64), rms: f64, seed: u64) -> Self {
+        RandomVibration {
+            band,
+            rms,
+            seed,
+            duration: None,
+            ramp: None,
+        }
+    }
+
+    /// The `random(...)` text that says the same (quoted in errors, returned by [`Signal::spec`]).
+    pub fn spec(&self) -> String {
+        let (lo, hi) = self.band;
+        let mut text = format!("random(band={lo}:{hi},rms={},seed={}", self.rms, self.seed);
+        if let Some(d) = self.duration {
+            text += &format!(",duration={d}");
+        }
+        if let Some(r) = self.ramp {
+            text += &format!(",ramp={r}");
+        }
+        text + ")"
+    }
+
+    /// Checks each value's range as the `random(...)` parser does, with the same messages.
+    fn check(&self, spec: &str) -> Result<(), ExcitationError> {
+        let bad = |key: &str, value: String, expected: String| ExcitationError::BadValue {
+            spec: spec.to_string(),
+            key: key.to_string(),
+            value,
+            expected,
+        };
+        let (lo, hi) = self.band;
+        if !spec::band_accepts(self.band) {
+            return Err(bad("band", format!("{lo}:{hi}"), spec::band_expected("Hz")));
+        }
+        if !Range::NonNegative.accepts(self.rms) {
+            let expected = Range::NonNegative.expected(ACCELERATION_UNIT);
+            return Err(bad("rms", self.rms.to_string(), expected));
+        }
+        for (key, value) in [("duration", self.duration), ("ramp", self.ramp)] {
+            if let Some(v) = value.filter(|v| !Range::Positive.accepts(*v)) {
+                return Err(bad(key, v.to_string(), Range::Positive.expected("s")));
+            }
+        }
+        Ok(())
+    }
+}
+
 #[derive(Debug, Clone, PartialEq)]
 enum Kind {
     Sine(Sine),
@@ -87,6 +158,15 @@ impl Signal {
             spec: text.trim().to_string(),
             kind,
         })
+    }
+
+    /// Band-limited Gaussian random vibration, given by value: the same signal as the text
+    /// [`RandomVibration::spec`] parses to, and the same errors.
+    pub fn random(random: &RandomVibration) -> Result<Signal, ExcitationError> {
+        let spec = random.spec();
+        random.check(&spec)?;
+        let kind = random_kind(&spec, random)?;
+        Ok(Signal { spec, kind })
     }
 
     /// Displacement, velocity and acceleration [d, v, a] at time t (s): m, m/s, m/s² (rad, rad/s, rad/s²
@@ -157,15 +237,17 @@ impl Signal {
     }
 }
 
+/// The ramps in and out must fit in the signal's `length`; `spec` is quoted in the error.
 fn check_ramps(
-    args: &Args,
+    spec: &str,
     length: f64,
     rise: f64,
     fall: f64,
     what: &str,
 ) -> Result<(), ExcitationError> {
     if rise + fall > length * (1.0 + 1e-12) {
-        return Err(args.inconsistent(
+        return Err(spec::inconsistent(
+            spec,
             format!("the ramps in ({rise} s) and out ({fall} s) are longer than the {what} ({length} s)"),
             "give a shorter ramp=, or a longer duration",
         ));
@@ -175,7 +257,7 @@ fn check_ramps(
 
 fn parse_sine(args: &Args) -> Result<Kind, ExcitationError> {
     let freq = args.f64("freq", Range::Positive, "Hz")?;
-    let accel = args.f64("accel", Range::NonNegative, "m/s², rad/s² for pitch")?;
+    let accel = args.f64("accel", Range::NonNegative, ACCELERATION_UNIT)?;
     let phase = args
         .f64_or("phase_deg", Range::Finite, "degrees")?
         .unwrap_or(0.0);
@@ -196,7 +278,7 @@ fn parse_sine(args: &Args) -> Result<Kind, ExcitationError> {
 fn parse_sweep(args: &Args) -> Result<Kind, ExcitationError> {
     let f0 = args.f64("f0", Range::Positive, "Hz")?;
     let f1 = args.f64("f1", Range::Positive, "Hz")?;
-    let accel = args.f64("accel", Range::NonNegative, "m/s², rad/s² for pitch")?;
+    let accel = args.f64("accel", Range::NonNegative, ACCELERATION_UNIT)?;
     let duration = args.f64("duration", Range::Positive, "s")?;
     let law = match args.choice("law", &["log", "lin"])? {
         "log" => SweepLaw::Log,
@@ -207,7 +289,7 @@ fn parse_sweep(args: &Args) -> Result<Kind, ExcitationError> {
         Some(r) => (r, r),
         None => (RAMP_PERIODS / f0, RAMP_PERIODS / f1),
     };
-    check_ramps(args, duration, rise, fall, "sweep duration")?;
+    check_ramps(args.spec, duration, rise, fall, "sweep duration")?;
     Ok(Kind::Sweep(Sweep {
         amplitude: accel,
         f0,
@@ -222,19 +304,28 @@ fn parse_sweep(args: &Args) -> Result<Kind, ExcitationError> {
 }
 
 fn parse_random(args: &Args) -> Result<Kind, ExcitationError> {
-    let (lo, hi) = args.band("band", "Hz")?;
-    let rms = args.f64("rms", Range::NonNegative, "m/s², rad/s² for pitch")?;
-    let seed = args.u64("seed")?;
-    let duration = args.f64_or("duration", Range::Positive, "s")?;
-    let ramp = args
-        .f64_or("ramp", Range::Positive, "s")?
-        .unwrap_or(RAMP_PERIODS / lo);
+    let random = RandomVibration {
+        band: args.band("band", "Hz")?,
+        rms: args.f64("rms", Range::NonNegative, ACCELERATION_UNIT)?,
+        seed: args.u64("seed")?,
+        duration: args.f64_or("duration", Range::Positive, "s")?,
+        ramp: args.f64_or("ramp", Range::Positive, "s")?,
+    };
+    random_kind(args.spec, &random)
+}
+
+/// The multisine table and ramps of `random`, whose values are each in range; `spec` is quoted in errors.
+fn random_kind(spec: &str, random: &RandomVibration) -> Result<Kind, ExcitationError> {
+    let (lo, hi) = random.band;
+    let duration = random.duration;
+    let ramp = random.ramp.unwrap_or(RAMP_PERIODS / lo);
     if let Some(d) = duration {
-        check_ramps(args, d, ramp, ramp, "duration")?;
+        check_ramps(spec, d, ramp, ramp, "duration")?;
     }
     let period = duration.unwrap_or(random::DEFAULT_PERIOD);
-    let table = RandomTable::new(lo, hi, rms, seed, period).ok_or_else(|| {
-        args.inconsistent(
+    let table = RandomTable::new(lo, hi, random.rms, random.seed, period).ok_or_else(|| {
+        spec::inconsistent(
+            spec,
             format!("no frequency of the {period} s record's grid (steps of {} Hz) lies in {lo}–{hi} Hz", 1.0 / period),
             "widen the band or give a longer duration",
         )
@@ -250,7 +341,7 @@ fn parse_random(args: &Args) -> Result<Kind, ExcitationError> {
 }
 
 fn parse_pulse(args: &Args) -> Result<Kind, ExcitationError> {
-    let peak = args.f64("peak", Range::Finite, "m/s², rad/s² for pitch")?;
+    let peak = args.f64("peak", Range::Finite, ACCELERATION_UNIT)?;
     let duration = args.f64("duration", Range::Positive, "s")?;
     let shape = match args.choice("shape", &["halfsine", "bump"])? {
         "halfsine" => PulseShape::HalfSine,
@@ -285,7 +376,7 @@ fn parse_file(args: &Args, base_dir: &Path) -> Result<Kind, ExcitationError> {
     let record = Record::new(&t, &a);
     let length = record.length();
     let ramp = ramp.unwrap_or((0.1 * length).min(1.0));
-    check_ramps(args, length, ramp, ramp, "record")?;
+    check_ramps(args.spec, length, ramp, ramp, "record")?;
     Ok(Kind::File {
         record,
         taper: Taper {
@@ -360,6 +451,13 @@ impl Excitations {
         }
     }
 
+    /// `signal` on model input `input` (an index into `model.inputs`), every other input at rest.
+    pub fn single(model: &Model, input: usize, signal: Signal) -> Excitations {
+        let mut signals = vec![None; model.inputs.len()];
+        signals[input] = Some(signal);
+        Excitations { signals }
+    }
+
     /// From one optional signal per model input (model.inputs order).
     pub fn from_signals(signals: Vec<Option<Signal>>) -> Excitations {
         Excitations { signals }
@@ -388,5 +486,25 @@ impl Excitations {
             .flatten()
             .filter_map(Signal::natural_duration)
             .reduce(f64::max)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The typed random vibration is the parsed one: the same signal, and the same error for a bad value.
+    #[test]
+    fn typed_random_vibration_equals_its_parsed_spec() {
+        let dir = Path::new(".");
+        let mut typed = RandomVibration::new((0.5, 20.0), 0.25, 1);
+        let parsed = Signal::parse("random(band=0.5:20,rms=0.25,seed=1)", dir);
+        assert_eq!(Signal::random(&typed), parsed);
+        typed.duration = Some(30.0);
+        typed.ramp = Some(1.5);
+        assert_eq!(Signal::random(&typed), Signal::parse(&typed.spec(), dir));
+        let backwards = RandomVibration::new((20.0, 2.0), 1.0, 1);
+        let error = Signal::random(&backwards).unwrap_err();
+        assert_eq!(Err(error), Signal::parse(&backwards.spec(), dir));
     }
 }

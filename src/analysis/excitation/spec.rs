@@ -56,6 +56,55 @@ pub(crate) enum Range {
     NonNegative,
 }
 
+impl Range {
+    /// Whether `x` is in the range (never a NaN or an infinity).
+    pub fn accepts(self, x: f64) -> bool {
+        x.is_finite()
+            && match self {
+                Range::Finite => true,
+                Range::Positive => x > 0.0,
+                Range::NonNegative => x >= 0.0,
+            }
+    }
+
+    /// What a value of this range in `unit` is, for messages: `a number > 0 (Hz)`.
+    pub fn expected(self, unit: &str) -> String {
+        let what = match self {
+            Range::Finite => "a finite number",
+            Range::Positive => "a number > 0",
+            Range::NonNegative => "a number ≥ 0",
+        };
+        if unit.is_empty() {
+            what.to_string()
+        } else {
+            format!("{what} ({unit})")
+        }
+    }
+}
+
+/// Whether a band (A, B) is usable: finite, 0 < A < B.
+pub(crate) fn band_accepts((a, b): (f64, f64)) -> bool {
+    a.is_finite() && b.is_finite() && a > 0.0 && a < b
+}
+
+/// What a band in `unit` is, for messages.
+pub(crate) fn band_expected(unit: &str) -> String {
+    format!("A:B with 0 < A < B ({unit})")
+}
+
+/// An `Inconsistent` error on `spec`: values that are each fine but do not fit together.
+pub(crate) fn inconsistent(
+    spec: &str,
+    message: impl Into<String>,
+    hint: impl Into<String>,
+) -> ExcitationError {
+    ExcitationError::Inconsistent {
+        spec: spec.to_string(),
+        message: message.into(),
+        hint: hint.into(),
+    }
+}
+
 /// A parsed `KIND(key=value,...)`, checked against the kind's keys.
 pub(crate) struct Args<'a> {
     /// The whole spec as the user gave it (for messages).
@@ -153,19 +202,6 @@ impl<'a> Args<'a> {
         }
     }
 
-    /// An `Inconsistent` error.
-    pub fn inconsistent(
-        &self,
-        message: impl Into<String>,
-        hint: impl Into<String>,
-    ) -> ExcitationError {
-        ExcitationError::Inconsistent {
-            spec: self.spec.to_string(),
-            message: message.into(),
-            hint: hint.into(),
-        }
-    }
-
     fn number(
         &self,
         key: &str,
@@ -173,26 +209,11 @@ impl<'a> Args<'a> {
         range: Range,
         unit: &str,
     ) -> Result<f64, ExcitationError> {
-        let what = match range {
-            Range::Finite => "a finite number",
-            Range::Positive => "a number > 0",
-            Range::NonNegative => "a number ≥ 0",
-        };
-        let expected = if unit.is_empty() {
-            what.to_string()
-        } else {
-            format!("{what} ({unit})")
-        };
+        let expected = range.expected(unit);
         let x: f64 = value
             .parse()
             .map_err(|_| self.bad(key, value, expected.clone()))?;
-        let ok = x.is_finite()
-            && match range {
-                Range::Finite => true,
-                Range::Positive => x > 0.0,
-                Range::NonNegative => x >= 0.0,
-            };
-        if ok {
+        if range.accepts(x) {
             Ok(x)
         } else {
             Err(self.bad(key, value, expected))
@@ -228,14 +249,14 @@ impl<'a> Args<'a> {
     /// A required `A:B` pair of numbers > 0 with A < B.
     pub fn band(&self, key: &str, unit: &str) -> Result<(f64, f64), ExcitationError> {
         let value = self.required(key)?;
-        let expected = format!("A:B with 0 < A < B ({unit})");
+        let expected = band_expected(unit);
         let (a, b) = value
             .split_once(':')
             .ok_or_else(|| self.bad(key, value, expected.clone()))?;
         let parse =
             |s: &str| -> Option<f64> { s.trim().parse::<f64>().ok().filter(|x| x.is_finite()) };
         match (parse(a), parse(b)) {
-            (Some(a), Some(b)) if a > 0.0 && a < b => Ok((a, b)),
+            (Some(a), Some(b)) if band_accepts((a, b)) => Ok((a, b)),
             _ => Err(self.bad(key, value, expected)),
         }
     }
