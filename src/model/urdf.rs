@@ -582,16 +582,35 @@ fn read_links(
     Ok(out)
 }
 
-fn read_inertial(link: &urdf_rs::Link) -> Result<Inertial, String> {
+/// Why a link's `<inertial>` cannot be used (the caller adds the link and its line).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+enum InertialError {
+    /// A negative or non-finite mass.
+    #[error("mass {0} kg must be finite and non-negative")]
+    Mass(f64),
+    /// A non-finite inertia tensor component.
+    #[error("inertia values must be finite")]
+    NonFiniteInertia,
+    /// A non-finite centre of mass.
+    #[error("the inertial origin must be finite")]
+    NonFiniteOrigin,
+    /// The moment of inertia about the link's y axis is negative or not finite.
+    #[error(
+        "the moment of inertia about the link's y axis is {0} kg·m² (it must be finite and ≥ 0)"
+    )]
+    Iyy(f64),
+}
+
+fn read_inertial(link: &urdf_rs::Link) -> Result<Inertial, InertialError> {
     let i = &link.inertial;
     let mass = i.mass.value;
     if !(mass.is_finite() && mass >= 0.0) {
-        return Err(format!("mass {mass} kg must be finite and non-negative"));
+        return Err(InertialError::Mass(mass));
     }
     let t = &i.inertia;
     let all = [t.ixx, t.ixy, t.ixz, t.iyy, t.iyz, t.izz];
     if all.iter().any(|v| !v.is_finite()) {
-        return Err("inertia values must be finite".into());
+        return Err(InertialError::NonFiniteInertia);
     }
     // Rotate the inertia tensor into the link frame; only its yy component matters in the plane.
     let [r, p, y] = i.origin.rpy.0;
@@ -602,14 +621,12 @@ fn read_inertial(link: &urdf_rs::Link) -> Result<Inertial, String> {
     let in_link = rot.matrix() * tensor * rot.matrix().transpose();
     let [cx, _, cz] = i.origin.xyz.0;
     if !(cx.is_finite() && cz.is_finite()) {
-        return Err("the inertial origin must be finite".into());
+        return Err(InertialError::NonFiniteOrigin);
     }
     // NaN-safe (`!(x >= 0)`): a NaN here would pass a `<= 0` test and reach the mass matrix.
     let iyy = in_link[(1, 1)];
     if !(iyy.is_finite() && iyy >= 0.0) {
-        return Err(format!(
-            "the moment of inertia about the link's y axis is {iyy} kg·m² (it must be finite and ≥ 0)"
-        ));
+        return Err(InertialError::Iyy(iyy));
     }
     Ok(Inertial {
         mass,
@@ -683,7 +700,7 @@ fn read_joints(
         }
         let kind = joint_kind(j).map_err(|m| at(m.0).hint(m.1))?;
         let origin = planar_origin(&j.origin).map_err(|m| {
-            at(m).hint("only pitch (rpy = 0 p 0) keeps the joint in the sagittal plane")
+            at(m.to_string()).hint("only pitch (rpy = 0 p 0) keeps the joint in the sagittal plane")
         })?;
         if kind != UrdfJointKind::Fixed
             && links[child]
@@ -749,16 +766,25 @@ fn joint_kind(j: &urdf_rs::Joint) -> Result<UrdfJointKind, (String, String)> {
     }
 }
 
-fn planar_origin(o: &urdf_rs::Pose) -> Result<Pose2, String> {
+/// Why a joint origin leaves the sagittal plane (the caller adds the joint and its line).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+enum OriginError {
+    /// A non-finite position or angle.
+    #[error("origin values must be finite")]
+    NonFinite,
+    /// Roll or yaw: the joint would turn out of the x–z plane.
+    #[error("origin rpy `{} {} {}` rolls or yaws the joint out of the sagittal plane", .0[0], .0[1], .0[2])]
+    OutOfPlane([f64; 3]),
+}
+
+fn planar_origin(o: &urdf_rs::Pose) -> Result<Pose2, OriginError> {
     let [x, _y, z] = o.xyz.0;
     let [r, p, yaw] = o.rpy.0;
     if ![x, z, r, p, yaw].iter().all(|v| v.is_finite()) {
-        return Err("origin values must be finite".into());
+        return Err(OriginError::NonFinite);
     }
     if r.abs() > PLANAR_TOLERANCE || yaw.abs() > PLANAR_TOLERANCE {
-        return Err(format!(
-            "origin rpy `{r} {p} {yaw}` rolls or yaws the joint out of the sagittal plane"
-        ));
+        return Err(OriginError::OutOfPlane([r, p, yaw]));
     }
     Ok(Pose2 { x, z, pitch: p })
 }

@@ -63,25 +63,30 @@ fn name(s: &str) -> String {
         .collect()
 }
 
+/// Why a system cannot be exported to MJCF.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MjcfError {
+    /// A joint spring with a cubic or tabulated law (MuJoCo's joint springs are linear).
+    #[error("joint {0}: only linear springs can be exported to MJCF")]
+    NonlinearJointSpring(String),
+    /// A coupling spring with a cubic or tabulated law (MuJoCo's tendon springs are linear).
+    #[error("coupling {0}: only linear springs can be exported to MJCF")]
+    NonlinearCouplingSpring(String),
+}
+
 /// The MJCF text of `sys` at its static equilibrium (keyframe `equilibrium`). Only linear spring laws can be
 /// exported (MuJoCo's joint and tendon springs are linear): a cubic or tabulated law is an error naming it.
-pub fn to_mjcf(sys: &System, opts: &MjcfOptions) -> Result<String, String> {
+pub fn to_mjcf(sys: &System, opts: &MjcfOptions) -> Result<String, MjcfError> {
     let m = &sys.model;
     let nonlinear = |s: &crate::model::Spring| s.cubic != 0.0 || s.table.is_some();
     for js in &m.joint_springs {
         if nonlinear(&js.spring) {
-            return Err(format!(
-                "joint {}: only linear springs can be exported to MJCF",
-                m.dofs[js.dof].name
-            ));
+            return Err(MjcfError::NonlinearJointSpring(m.dofs[js.dof].name.clone()));
         }
     }
     for c in &m.couplings {
         if nonlinear(&c.normal) || nonlinear(&c.shear) {
-            return Err(format!(
-                "coupling {}: only linear springs can be exported to MJCF",
-                c.name
-            ));
+            return Err(MjcfError::NonlinearCouplingSpring(c.name.clone()));
         }
     }
     let eq = &sys.equilibrium;

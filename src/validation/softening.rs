@@ -8,7 +8,8 @@
 
 use super::peak::parabolic_peak;
 use super::checks::CheckResult;
-use crate::analysis::excitation::{Excitations, RandomVibration, Signal};
+use crate::analysis::excitation::{ExcitationError, Excitations, RandomVibration, Signal};
+use crate::analysis::integrator::SimulationError;
 use crate::analysis::measured_frf::{measure, MeasureError, MeasureOptions};
 use crate::mechanics::System;
 
@@ -58,14 +59,46 @@ pub struct Resonance {
     pub min_coherence: f64,
 }
 
+/// Why the resonance at one magnitude could not be estimated.
+#[derive(Debug, Clone, thiserror::Error)]
+pub enum SofteningError {
+    /// The check excites the seat vertically; this posture cannot be.
+    #[error("the posture has no input `seat:z`")]
+    NoSeatInput,
+    /// The test's band, magnitude or seed make no random signal.
+    #[error(transparent)]
+    Excitation(#[from] ExcitationError),
+    /// The nonlinear run failed at magnitude `rms`.
+    #[error("the simulation at {rms} m/s² failed: {source}")]
+    Simulation {
+        /// The magnitude of the failed run (m/s² r.m.s.).
+        rms: f64,
+        /// Why it failed.
+        source: SimulationError,
+    },
+    /// The run made no H1 estimate (record too short for the segment).
+    #[error(transparent)]
+    Measurement(MeasureError),
+    /// The check reads the seat pan's apparent mass; this posture has none.
+    #[error("the posture has no `seat_pan` support")]
+    NoSeatPan,
+    /// No estimate frequency lies in the test's band.
+    #[error("no frequencies in the band")]
+    EmptyBand,
+}
+
 /// The H1 apparent-mass resonance of `sys` under seat:z random vibration of `rms` m/s².
-pub fn resonance(sys: &System, test: &SofteningTest, rms: f64) -> Result<Resonance, String> {
+pub fn resonance(
+    sys: &System,
+    test: &SofteningTest,
+    rms: f64,
+) -> Result<Resonance, SofteningError> {
     let model = &sys.model;
     let input = model
         .find_input("seat:z")
-        .ok_or("the posture has no input `seat:z`")?;
+        .ok_or(SofteningError::NoSeatInput)?;
     let vibration = RandomVibration::new(test.band, rms, test.seed);
-    let signal = Signal::random(&vibration).map_err(|e| e.to_string())?;
+    let signal = Signal::random(&vibration)?;
     let exc = Excitations::single(model, input, signal);
     let opts = MeasureOptions {
         duration: test.duration,
@@ -75,17 +108,17 @@ pub fn resonance(sys: &System, test: &SofteningTest, rms: f64) -> Result<Resonan
         band: test.band,
     };
     let est = measure(sys, &exc, &opts, &mut |_| {}).map_err(|e| match e {
-        MeasureError::Simulation(e) => format!("the simulation at {rms} m/s² failed: {e}"),
-        other => other.to_string(),
+        MeasureError::Simulation(source) => SofteningError::Simulation { rms, source },
+        other => SofteningError::Measurement(other),
     })?;
     let q = est
         .names
         .iter()
         .position(|n| n == "AM_seat_pan_z")
-        .ok_or("the posture has no `seat_pan` support")?;
+        .ok_or(SofteningError::NoSeatPan)?;
     let mag: Vec<f64> = est.values[q].iter().map(|z| z.norm()).collect();
     if mag.is_empty() {
-        return Err("no frequencies in the band".into());
+        return Err(SofteningError::EmptyBand);
     }
     let (frequency_hz, magnitude, _) = parabolic_peak(&est.frequencies_hz, &mag);
     Ok(Resonance {
@@ -129,7 +162,7 @@ pub fn magnitude_softening(sys: &System, test: &SofteningTest) -> CheckResult {
                 test.segment
             );
         }
-        (Err(e), _) | (_, Err(e)) => r.note = e,
+        (Err(e), _) | (_, Err(e)) => r.note = e.to_string(),
     }
     r
 }
