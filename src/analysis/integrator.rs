@@ -14,6 +14,7 @@ use nalgebra::{DMatrix, DVector};
 use super::trajectory::{Sample, Trajectory};
 use crate::mechanics::dual::Dual;
 use crate::mechanics::{ContactLaw, Coordinates, Evaluation, InputMotion, System};
+use crate::planar::{to_array, Planar};
 
 /// Prescribed input motion: fills displacement, velocity and acceleration of every model input at t.
 pub type InputFn<'a> = &'a dyn Fn(f64, &mut [f64], &mut [f64], &mut [f64]);
@@ -429,7 +430,7 @@ impl Stepper<'_> {
             .iter()
             .map(|s| {
                 let (_, _, a) = e.frames[s.at.body].point(s.at.point);
-                [a.x, a.y, e.frames[s.at.body].alpha]
+                [a.x(), a.z(), e.frames[s.at.body].alpha]
             })
             .collect();
         Sample {
@@ -440,7 +441,7 @@ impl Stepper<'_> {
             u: self.u.clone(),
             ud: self.ud.clone(),
             udd: self.udd.clone(),
-            support_forces: e.support_forces.iter().map(|f| [f.x, f.y]).collect(),
+            support_forces: e.support_forces.iter().map(|f| to_array(*f)).collect(),
             coupling_forces: e
                 .couplings
                 .iter()

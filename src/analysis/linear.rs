@@ -11,6 +11,7 @@ use crate::mechanics::dual::{seeded, Dual};
 use crate::mechanics::kinematics::{forward, Coordinates};
 use crate::mechanics::tangent::State;
 use crate::mechanics::{ContactLaw, System, Tangent};
+use crate::planar::{to_array, Planar};
 
 /// The linear model of a system about its static equilibrium.
 #[derive(Debug, Clone)]
@@ -60,7 +61,7 @@ pub fn linearise(sys: &System) -> LinearModel {
         .static_evaluation(q)
         .support_forces
         .iter()
-        .map(|f| [f.x, f.y])
+        .map(|f| to_array(*f))
         .collect();
     LinearModel {
         m: t.m,
@@ -97,8 +98,8 @@ fn sensor_rows(sys: &System, q: &[f64]) -> DMatrix<f64> {
         );
         for (s, sensor) in sys.model.sensors.iter().enumerate() {
             let (p, _, _) = frames[sensor.at.body].point(sensor.at.point);
-            rows[(3 * s, j)] = p.x.du;
-            rows[(3 * s + 1, j)] = p.y.du;
+            rows[(3 * s, j)] = p.x().du;
+            rows[(3 * s + 1, j)] = p.z().du;
             rows[(3 * s + 2, j)] = frames[sensor.at.body].theta.du;
         }
     }

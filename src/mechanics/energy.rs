@@ -5,6 +5,7 @@ use super::forces::{ContactLaw, Evaluation, InputMotion};
 use super::kinematics::Coordinates;
 use super::spring_law::potential;
 use super::system::System;
+use crate::planar::Planar;
 
 /// Energy at one state (J).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -40,7 +41,7 @@ impl System {
             let (p, v, _) = e.frames[b].point(body.com);
             let w = e.frames[b].omega;
             kinetic += 0.5 * body.mass * v.norm_squared() + 0.5 * body.iyy * w * w;
-            gravity += body.mass * self.model.gravity * p.y;
+            gravity += body.mass * self.model.gravity * p.z();
         }
         let (mut elastic, mut power) = (0.0, 0.0);
         for (s, rest) in self.model.joint_springs.iter().zip(&self.joint_rest) {

@@ -6,6 +6,7 @@ use super::dual::Dual;
 use super::forces::{ContactLaw, Evaluation, InputMotion};
 use super::kinematics::Coordinates;
 use super::system::System;
+use crate::planar::Planar;
 
 /// A state of the system and its inputs (SI; inputs in `model.inputs` order).
 #[derive(Debug, Clone, Copy)]
@@ -116,8 +117,8 @@ impl Tangent {
                 }
                 if let Some(fm) = fm {
                     for (s, f) in out.support_forces.iter().enumerate() {
-                        fm[(2 * s, j)] = f.x.du;
-                        fm[(2 * s + 1, j)] = f.y.du;
+                        fm[(2 * s, j)] = f.x().du;
+                        fm[(2 * s + 1, j)] = f.z().du;
                     }
                 }
             }
