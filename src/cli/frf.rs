@@ -3,9 +3,11 @@
 use std::path::PathBuf;
 
 use anyhow::bail;
-use seatdyn::analysis::{frequencies, frequency_response, linearise, Method};
+use seatdyn::analysis::{frequencies, frequency_response, linearise};
 use seatdyn::model::Model;
 use seatdyn::output::frf_csv::write_frf_csv;
+
+use super::choices::MethodArg;
 
 /// Default grid: 0.5–20 Hz, the band of whole-body vibration studies, 200 points per log spacing.
 pub const DEFAULT_GRID: &str = "0.5:20:200";
@@ -34,9 +36,9 @@ pub struct FrfArgs {
     /// Inputs to evaluate, `channel:direction` (repeatable); all the posture's inputs when omitted.
     #[arg(long = "input")]
     pub inputs: Vec<String>,
-    /// Evaluation method: `auto` (modal unless the eigenbasis is ill-conditioned), `modal`, `direct`.
-    #[arg(long, default_value = "auto", value_parser = ["auto", "modal", "direct"])]
-    pub method: String,
+    /// Evaluation method of the linear FRF.
+    #[arg(long, value_enum, default_value_t = MethodArg::Auto)]
+    pub method: MethodArg,
     /// Estimate the FRF from a nonlinear time simulation instead (H1, Welch, with a `coherence` column),
     /// as a laboratory measures it: needs one `--excitation`, e.g. `seat:z=random(band=0.5:20,rms=1,seed=1)`.
     #[arg(long, requires = "excitation")]
@@ -66,16 +68,11 @@ pub fn run(args: &FrfArgs) -> anyhow::Result<()> {
     let sys = super::load_system(&args.posture)?;
     let freqs = grid(args)?;
     let inputs = inputs(&sys.model, &args.inputs)?;
-    let method = match args.method.as_str() {
-        "modal" => Method::Modal,
-        "direct" => Method::Direct,
-        _ => Method::Auto,
-    };
     if args.nonlinear {
         return measured(&sys, args, &freqs);
     }
     let lin = linearise(&sys);
-    let frf = frequency_response(&sys.model, &lin, &freqs, &inputs, method)?;
+    let frf = frequency_response(&sys.model, &lin, &freqs, &inputs, args.method.into())?;
     super::write_output(args.output.as_deref(), |w| write_frf_csv(&frf, w))
 }
 
@@ -114,41 +111,28 @@ pub fn inputs(model: &Model, names: &[String]) -> anyhow::Result<Vec<usize>> {
 /// `--nonlinear`: simulate under the excitation and estimate H1 in the band of the frequency grid.
 fn measured(sys: &seatdyn::mechanics::System, args: &FrfArgs, freqs: &[f64]) -> anyhow::Result<()> {
     use seatdyn::analysis::excitation::Excitations;
-    use seatdyn::analysis::integrator::{simulate, SimulationOptions};
+    use seatdyn::analysis::measured_frf::{measure, MeasureOptions};
     let spec = args.excitation.clone().unwrap_or_default();
     let exc = Excitations::parse(
         std::slice::from_ref(&spec),
         &sys.model,
         std::path::Path::new("."),
     )?;
-    let Some(input) = exc.signals().iter().position(|s| s.is_some()) else {
-        bail!("`--excitation {spec}` excites no input");
-    };
-    let opts = SimulationOptions {
+    let opts = MeasureOptions {
         duration: args.duration,
         dt: args.dt,
-        ..Default::default()
+        settle: args.settle,
+        segment: args.segment,
+        band: (
+            freqs.iter().copied().fold(f64::INFINITY, f64::min),
+            freqs.iter().copied().fold(0.0, f64::max),
+        ),
     };
     let bar = super::progress_bar(args.duration);
-    let traj = simulate(
-        sys,
-        &|t, u, ud, udd| exc.at(t, u, ud, udd),
-        &opts,
-        &mut |t| bar.set_position((t * 1000.0) as u64),
-    )?;
+    let est = measure(sys, &exc, &opts, &mut |t| {
+        bar.set_position((t * 1000.0) as u64)
+    })?;
     bar.finish_and_clear();
-    let band = (
-        freqs.iter().copied().fold(f64::INFINITY, f64::min),
-        freqs.iter().copied().fold(0.0, f64::max),
-    );
-    let est = seatdyn::analysis::measured_frf::estimate(
-        &sys.model,
-        &traj,
-        input,
-        args.settle,
-        args.segment,
-        band,
-    )?;
     super::write_output(args.output.as_deref(), |w| {
         seatdyn::output::frf_csv::write_measured_csv(&est, w)
     })

@@ -11,6 +11,7 @@ macro_rules! say {
 
 pub mod batch;
 pub mod check;
+pub mod choices;
 pub mod compare;
 pub mod export;
 pub mod exposure;

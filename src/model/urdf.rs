@@ -8,6 +8,7 @@ use std::collections::{HashMap, HashSet};
 use std::path::Path;
 
 use super::error::{name_list, LoadError};
+use crate::planar::Pose2;
 
 /// Tolerance for "this axis component is zero" / "this angle is zero" in URDF numbers.
 const PLANAR_TOLERANCE: f64 = 1e-9;
@@ -23,42 +24,6 @@ pub(crate) const MAX_MASS: f64 = 1e6;
 pub(crate) const MAX_INERTIA: f64 = 1e6;
 /// Largest magnitude of other URDF numbers (axes, limits, colours): they only need to stay finite.
 const MAX_GENERIC: f64 = 1e12;
-
-/// A planar pose: position (x, z) and pitch (rad) of a child frame in its parent frame.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Pose2 {
-    /// Position x, z (m).
-    pub x: f64,
-    /// Position z (m).
-    pub z: f64,
-    /// Pitch about +y (rad), positive tips +z towards +x.
-    pub pitch: f64,
-}
-
-impl Pose2 {
-    /// The identity pose.
-    pub const IDENTITY: Pose2 = Pose2 {
-        x: 0.0,
-        z: 0.0,
-        pitch: 0.0,
-    };
-
-    /// Maps a point given in this frame into the parent frame.
-    pub fn apply(&self, p: [f64; 2]) -> [f64; 2] {
-        let (s, c) = self.pitch.sin_cos();
-        [self.x + c * p[0] + s * p[1], self.z - s * p[0] + c * p[1]]
-    }
-
-    /// `self ∘ other`: the pose of a frame given in `self`'s frame, expressed in `self`'s parent.
-    pub fn compose(&self, other: &Pose2) -> Pose2 {
-        let [x, z] = self.apply([other.x, other.z]);
-        Pose2 {
-            x,
-            z,
-            pitch: self.pitch + other.pitch,
-        }
-    }
-}
 
 /// Visual geometry, as URDF gives it (the recording draws boxes, cylinders and spheres).
 #[derive(Debug, Clone, PartialEq)]
@@ -616,16 +581,35 @@ fn read_links(
     Ok(out)
 }
 
-fn read_inertial(link: &urdf_rs::Link) -> Result<Inertial, String> {
+/// Why a link's `<inertial>` cannot be used (the caller adds the link and its line).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+enum InertialError {
+    /// A negative or non-finite mass.
+    #[error("mass {0} kg must be finite and non-negative")]
+    Mass(f64),
+    /// A non-finite inertia tensor component.
+    #[error("inertia values must be finite")]
+    NonFiniteInertia,
+    /// A non-finite centre of mass.
+    #[error("the inertial origin must be finite")]
+    NonFiniteOrigin,
+    /// The moment of inertia about the link's y axis is negative or not finite.
+    #[error(
+        "the moment of inertia about the link's y axis is {0} kg·m² (it must be finite and ≥ 0)"
+    )]
+    Iyy(f64),
+}
+
+fn read_inertial(link: &urdf_rs::Link) -> Result<Inertial, InertialError> {
     let i = &link.inertial;
     let mass = i.mass.value;
     if !(mass.is_finite() && mass >= 0.0) {
-        return Err(format!("mass {mass} kg must be finite and non-negative"));
+        return Err(InertialError::Mass(mass));
     }
     let t = &i.inertia;
     let all = [t.ixx, t.ixy, t.ixz, t.iyy, t.iyz, t.izz];
     if all.iter().any(|v| !v.is_finite()) {
-        return Err("inertia values must be finite".into());
+        return Err(InertialError::NonFiniteInertia);
     }
     // Rotate the inertia tensor into the link frame; only its yy component matters in the plane.
     let [r, p, y] = i.origin.rpy.0;
@@ -636,14 +620,12 @@ fn read_inertial(link: &urdf_rs::Link) -> Result<Inertial, String> {
     let in_link = rot.matrix() * tensor * rot.matrix().transpose();
     let [cx, _, cz] = i.origin.xyz.0;
     if !(cx.is_finite() && cz.is_finite()) {
-        return Err("the inertial origin must be finite".into());
+        return Err(InertialError::NonFiniteOrigin);
     }
     // NaN-safe (`!(x >= 0)`): a NaN here would pass a `<= 0` test and reach the mass matrix.
     let iyy = in_link[(1, 1)];
     if !(iyy.is_finite() && iyy >= 0.0) {
-        return Err(format!(
-            "the moment of inertia about the link's y axis is {iyy} kg·m² (it must be finite and ≥ 0)"
-        ));
+        return Err(InertialError::Iyy(iyy));
     }
     Ok(Inertial {
         mass,
@@ -717,7 +699,7 @@ fn read_joints(
         }
         let kind = joint_kind(j).map_err(|m| at(m.0).hint(m.1))?;
         let origin = planar_origin(&j.origin).map_err(|m| {
-            at(m).hint("only pitch (rpy = 0 p 0) keeps the joint in the sagittal plane")
+            at(m.to_string()).hint("only pitch (rpy = 0 p 0) keeps the joint in the sagittal plane")
         })?;
         if kind != UrdfJointKind::Fixed
             && links[child]
@@ -783,16 +765,25 @@ fn joint_kind(j: &urdf_rs::Joint) -> Result<UrdfJointKind, (String, String)> {
     }
 }
 
-fn planar_origin(o: &urdf_rs::Pose) -> Result<Pose2, String> {
+/// Why a joint origin leaves the sagittal plane (the caller adds the joint and its line).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+enum OriginError {
+    /// A non-finite position or angle.
+    #[error("origin values must be finite")]
+    NonFinite,
+    /// Roll or yaw: the joint would turn out of the x–z plane.
+    #[error("origin rpy `{} {} {}` rolls or yaws the joint out of the sagittal plane", .0[0], .0[1], .0[2])]
+    OutOfPlane([f64; 3]),
+}
+
+fn planar_origin(o: &urdf_rs::Pose) -> Result<Pose2, OriginError> {
     let [x, _y, z] = o.xyz.0;
     let [r, p, yaw] = o.rpy.0;
     if ![x, z, r, p, yaw].iter().all(|v| v.is_finite()) {
-        return Err("origin values must be finite".into());
+        return Err(OriginError::NonFinite);
     }
     if r.abs() > PLANAR_TOLERANCE || yaw.abs() > PLANAR_TOLERANCE {
-        return Err(format!(
-            "origin rpy `{r} {p} {yaw}` rolls or yaws the joint out of the sagittal plane"
-        ));
+        return Err(OriginError::OutOfPlane([r, p, yaw]));
     }
     Ok(Pose2 { x, z, pitch: p })
 }

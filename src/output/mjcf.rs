@@ -19,9 +19,10 @@
 
 use std::fmt::Write as _;
 
-use crate::mechanics::system::CouplingEnd2;
+use crate::mechanics::system::ResolvedEnd;
 use crate::mechanics::System;
 use crate::model::{Attachment, DofKind, RootCoordinate};
+use crate::planar::{constant, to_array, Rot2};
 
 /// Distance (m) from each coupling end to its tendon's far site.
 pub const TENDON_LENGTH: f64 = 10.0;
@@ -41,9 +42,9 @@ impl Default for MjcfOptions {
     }
 }
 
+/// `R(θ) r` for a stored point or axis `[x, z]` (the rotation of [`crate::planar`]).
 fn rot(theta: f64, r: [f64; 2]) -> [f64; 2] {
-    let (s, c) = theta.sin_cos();
-    [c * r[0] + s * r[1], -s * r[0] + c * r[1]]
+    to_array(Rot2::new(theta).apply(constant(r)))
 }
 
 fn quat(theta: f64) -> String {
@@ -62,25 +63,30 @@ fn name(s: &str) -> String {
         .collect()
 }
 
+/// Why a system cannot be exported to MJCF.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MjcfError {
+    /// A joint spring with a cubic or tabulated law (MuJoCo's joint springs are linear).
+    #[error("joint {0}: only linear springs can be exported to MJCF")]
+    NonlinearJointSpring(String),
+    /// A coupling spring with a cubic or tabulated law (MuJoCo's tendon springs are linear).
+    #[error("coupling {0}: only linear springs can be exported to MJCF")]
+    NonlinearCouplingSpring(String),
+}
+
 /// The MJCF text of `sys` at its static equilibrium (keyframe `equilibrium`). Only linear spring laws can be
 /// exported (MuJoCo's joint and tendon springs are linear): a cubic or tabulated law is an error naming it.
-pub fn to_mjcf(sys: &System, opts: &MjcfOptions) -> Result<String, String> {
+pub fn to_mjcf(sys: &System, opts: &MjcfOptions) -> Result<String, MjcfError> {
     let m = &sys.model;
     let nonlinear = |s: &crate::model::Spring| s.cubic != 0.0 || s.table.is_some();
     for js in &m.joint_springs {
         if nonlinear(&js.spring) {
-            return Err(format!(
-                "joint {}: only linear springs can be exported to MJCF",
-                m.dofs[js.dof].name
-            ));
+            return Err(MjcfError::NonlinearJointSpring(m.dofs[js.dof].name.clone()));
         }
     }
     for c in &m.couplings {
         if nonlinear(&c.normal) || nonlinear(&c.shear) {
-            return Err(format!(
-                "coupling {}: only linear springs can be exported to MJCF",
-                c.name
-            ));
+            return Err(MjcfError::NonlinearCouplingSpring(c.name.clone()));
         }
     }
     let eq = &sys.equilibrium;
@@ -101,8 +107,8 @@ pub fn to_mjcf(sys: &System, opts: &MjcfOptions) -> Result<String, String> {
         let d = [pa[0] - pb[0], pa[1] - pb[1]];
         // b's axes (seat frame) at the equilibrium.
         let theta_b = match r.end {
-            CouplingEnd2::Support { support, .. } => placement.supports[support].pitch,
-            CouplingEnd2::Body { body, .. } => placement.bodies[body].pitch,
+            ResolvedEnd::Support { support, .. } => placement.supports[support].pitch,
+            ResolvedEnd::Body { body, .. } => placement.bodies[body].pitch,
         };
         let n = rot(theta_b, [0.0, 1.0]);
         let t = rot(theta_b, [1.0, 0.0]);
@@ -115,7 +121,7 @@ pub fn to_mjcf(sys: &System, opts: &MjcfOptions) -> Result<String, String> {
             }
             let site = format!("{cn}_{tag}");
             match r.end {
-                CouplingEnd2::Support { support, point } => {
+                ResolvedEnd::Support { support, point } => {
                     let s = &m.supports[support];
                     let p = rot(s.frame.pitch, point);
                     let w = [
@@ -124,7 +130,7 @@ pub fn to_mjcf(sys: &System, opts: &MjcfOptions) -> Result<String, String> {
                     ];
                     channel_sites[s.channel].push((site.clone(), w));
                 }
-                CouplingEnd2::Body { body, point } => {
+                ResolvedEnd::Body { body, point } => {
                     let w = [
                         point[0] - TENDON_LENGTH * axis_local[0],
                         point[1] - TENDON_LENGTH * axis_local[1],
