@@ -45,7 +45,8 @@ fn requests_parse_or_say_what_to_write() {
     }
     let model = model(EXAMPLE);
     let e = sensitivity::resolve(&model, &[("joints.lumbr.stiffness=±10".parse().unwrap())])
-        .unwrap_err();
+        .unwrap_err()
+        .to_string();
     assert!(
         e.contains("joints.lumbar.stiffness"),
         "the error lists the valid paths: {e}"
