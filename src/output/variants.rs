@@ -4,6 +4,7 @@
 //! unsharded run, or the merge of all N shards, writes `variants.csv`, `parameters.csv`, `summary.csv`,
 //! `sensitivity.csv` and `plan.json`. Every file is written atomically; the CSVs open in a spreadsheet.
 
+use std::collections::HashMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -168,7 +169,19 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Vec<PathBuf>, BatchError> {
             }
         }
     }
-    let Some((first_path, first)) = shards.first().cloned() else {
+    // The study is the plan most shards carry, so that a task re-run with other settings is the one
+    // named, whichever task it was (ties: the first path).
+    shards.sort_by(|a, b| a.0.cmp(&b.0));
+    let key = |sp: &ShardPlan| serde_json::to_string(&(&sp.plan, sp.shard.n)).unwrap_or_default();
+    let mut votes: HashMap<String, usize> = HashMap::new();
+    for (_, sp) in &shards {
+        *votes.entry(key(sp)).or_default() += 1;
+    }
+    let Some((first_path, first)) = shards
+        .iter()
+        .min_by_key(|(_, sp)| std::cmp::Reverse(votes[&key(sp)]))
+        .cloned()
+    else {
         return Err(BatchError::Mismatch(format!(
             "no shard plans (plan-K-of-N.json) in {}; run `seatdyn validate --variants N --shard K/N --report DIR` first",
             dirs.iter().map(|d| d.display().to_string()).collect::<Vec<_>>().join(", ")
@@ -177,8 +190,17 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Vec<PathBuf>, BatchError> {
     let n = first.shard.n;
     for (path, sp) in &shards {
         if sp.plan != first.plan || sp.shard.n != n {
+            let k = sp.shard.k;
+            let fix = if sp.shard.n == n {
+                format!("rerun array task {k} (`--shard {k}/{n}`) with the study's settings, or leave the file out")
+            } else {
+                format!(
+                    "leave the file out (a shard of {} shards, the study has {n})",
+                    sp.shard.n
+                )
+            };
             return Err(BatchError::Mismatch(format!(
-                "{} belongs to another study than {} (variants, --vary, --seed, postures or shard count differ)",
+                "{} belongs to another study than {} (variants, --vary, --seed, postures or shard count differ): {fix}",
                 path.display(),
                 first_path.display()
             )));
@@ -209,8 +231,10 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Vec<PathBuf>, BatchError> {
             ("shards", "are")
         };
         return Err(BatchError::Mismatch(format!(
-            "{noun} {} of {n} {verb} missing (expected plan-K-of-{n}.json for K = 1..{n})",
-            missing.join(", ")
+            "{noun} {} of {n} {verb} missing (expected plan-K-of-{n}.json for K = 1..{n}): rerun array {} {} (`--shard K/{n}`)",
+            missing.join(", "),
+            if missing.len() == 1 { "task" } else { "tasks" },
+            missing.join(",")
         )));
     }
     let mut checks = Vec::new();
@@ -226,8 +250,8 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Vec<PathBuf>, BatchError> {
         // A job killed while writing leaves a file cut at a line end: every variant of the shard must
         // be there, in both files (a study varies at least one parameter, so each variant has one).
         let expected: Vec<usize> = sp.shard.indices(sp.plan.variants).collect();
-        complete(&cpath, c.iter().map(|r| r.variant), &expected)?;
-        complete(&ppath, p.iter().map(|r| r.variant), &expected)?;
+        complete(&cpath, sp.shard, c.iter().map(|r| r.variant), &expected)?;
+        complete(&ppath, sp.shard, p.iter().map(|r| r.variant), &expected)?;
         checks.extend(c);
         params.extend(p);
     }
@@ -239,6 +263,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Vec<PathBuf>, BatchError> {
 /// Refuses a shard file that does not hold every variant of its shard (or holds others).
 fn complete(
     path: &Path,
+    shard: Shard,
     found: impl Iterator<Item = usize>,
     expected: &[usize],
 ) -> Result<(), BatchError> {
@@ -253,11 +278,13 @@ fn complete(
         .filter(|v| found.binary_search(v).is_err())
         .count();
     Err(BatchError::Mismatch(format!(
-        "{}: holds {} of the shard's {} variants ({missing} missing{}): the job was cut short or the file was edited; rerun that shard",
+        "{}: holds {} of the shard's {} variants ({missing} missing{}): the job was cut short or the file was edited; rerun array task {k} (`--shard {k}/{n}`)",
         path.display(),
         found.len(),
         expected.len(),
-        if found.len() + missing > expected.len() { ", some foreign" } else { "" }
+        if found.len() + missing > expected.len() { ", some foreign" } else { "" },
+        k = shard.k,
+        n = shard.n,
     )))
 }
 

@@ -135,7 +135,10 @@ fn shards_merge_into_exactly_the_unsharded_study() {
     let e = variants::merge(&parts[..2], &tmp.path().join("m2"))
         .unwrap_err()
         .to_string();
-    assert!(e.contains("shard 3 of 3 is missing"), "{e}");
+    assert!(
+        e.contains("shard 3 of 3 is missing") && e.contains("rerun array task 3 (`--shard K/3`)"),
+        "{e}"
+    );
     let p2 = Plan {
         seed: 8,
         ..p.clone()
@@ -146,13 +149,19 @@ fn shards_merge_into_exactly_the_unsharded_study() {
         Shard { k: 3, n: 3 },
         &tmp.path().join("other"),
     );
+    // The foreign shard is the one the others outvote, even when it is read first.
     let e = variants::merge(
-        &[parts[0].clone(), parts[1].clone(), other],
+        &[other.clone(), parts[0].clone(), parts[1].clone()],
         &tmp.path().join("m3"),
     )
     .unwrap_err()
     .to_string();
-    assert!(e.contains("another study"), "{e}");
+    assert!(
+        e.starts_with(&other.join("plan-3-of-3.json").display().to_string())
+            && e.contains("another study")
+            && e.contains("rerun array task 3 (`--shard 3/3`)"),
+        "{e}"
+    );
     let e = variants::merge(std::slice::from_ref(&whole), &tmp.path().join("m4"))
         .unwrap_err()
         .to_string();
@@ -192,7 +201,9 @@ fn a_shard_cut_short_is_refused() {
         .unwrap_err()
         .to_string();
     assert!(
-        e.contains("variants-2-of-3.csv") && e.contains("holds 2 of the shard's 3 variants"),
+        e.contains("variants-2-of-3.csv")
+            && e.contains("holds 2 of the shard's 3 variants")
+            && e.contains("rerun array task 2 (`--shard 2/3`)"),
         "{e}"
     );
     assert!(
