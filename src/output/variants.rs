@@ -225,15 +225,14 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Vec<PathBuf>, BatchError> {
         .map(|k| k.to_string())
         .collect();
     if !missing.is_empty() {
-        let (noun, verb) = if missing.len() == 1 {
-            ("shard", "is")
+        let (noun, verb, task, k) = if missing.len() == 1 {
+            ("shard", "is", "task", missing[0].as_str())
         } else {
-            ("shards", "are")
+            ("shards", "are", "tasks", "K")
         };
         return Err(BatchError::Mismatch(format!(
-            "{noun} {} of {n} {verb} missing (expected plan-K-of-{n}.json for K = 1..{n}): rerun array {} {} (`--shard K/{n}`)",
+            "{noun} {} of {n} {verb} missing (expected plan-K-of-{n}.json for K = 1..{n}): rerun array {task} {} (`--shard {k}/{n}`)",
             missing.join(", "),
-            if missing.len() == 1 { "task" } else { "tasks" },
             missing.join(",")
         )));
     }

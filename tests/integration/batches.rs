@@ -136,7 +136,7 @@ fn shards_merge_into_exactly_the_unsharded_study() {
         .unwrap_err()
         .to_string();
     assert!(
-        e.contains("shard 3 of 3 is missing") && e.contains("rerun array task 3 (`--shard K/3`)"),
+        e.contains("shard 3 of 3 is missing") && e.contains("rerun array task 3 (`--shard 3/3`)"),
         "{e}"
     );
     let p2 = Plan {
