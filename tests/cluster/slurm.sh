@@ -60,7 +60,7 @@ cleanup() {
     if [ "$passed" = true ]; then
       rm -rf "$work"
     else
-      for f in "$work"/slurmctld.log "$work"/slurmd.log "$work"/munge/munged.log "$work"/*.out; do
+      for f in "$work"/apt.log "$work"/slurmctld.log "$work"/slurmd.log "$work"/munge/munged.log "$work"/*.out; do
         [ -s "$f" ] || continue
         echo "----- $f (last 30 lines)" >&2
         tail -n 30 "$f" >&2
@@ -93,6 +93,10 @@ for old in "$base"/seatdyn-slurm.*; do
   rm -rf "$old"
 done
 
+work=$(mktemp -d "$base/seatdyn-slurm.XXXXXX")
+echo $$ >"$work/owner.pid"
+chmod 755 "$work"
+
 # --- Slurm and munge from the distribution's packages.
 install_started=$(date +%s.%N)
 if command -v slurmctld >/dev/null && command -v slurmd >/dev/null && command -v sbatch >/dev/null &&
@@ -111,10 +115,10 @@ else
   if ! apt-cache show slurm-wlm >/dev/null 2>&1; then
     apt-get update -qq || fail "apt-get update failed: cannot reach the distribution's package archive"
   fi
-  if ! apt-get install -y -qq --no-install-recommends "${packages[@]}" >"$base/seatdyn-slurm-apt.log" 2>&1; then
+  if ! apt-get install -y -qq --no-install-recommends "${packages[@]}" >"$work/apt.log" 2>&1; then
     apt-get update -qq || fail "apt-get update failed: cannot reach the distribution's package archive"
-    apt-get install -y -qq --no-install-recommends "${packages[@]}" >"$base/seatdyn-slurm-apt.log" 2>&1 || {
-      tail -n 20 "$base/seatdyn-slurm-apt.log" >&2
+    apt-get install -y -qq --no-install-recommends "${packages[@]}" >"$work/apt.log" 2>&1 || {
+      tail -n 20 "$work/apt.log" >&2
       fail "apt-get install ${packages[*]} failed: the Slurm packages are not available from this machine's apt sources (Debian: slurm-wlm in main)"
     }
   fi
@@ -129,9 +133,6 @@ else
   say "installed $(slurmctld -V): $install_note"
 fi
 
-work=$(mktemp -d "$base/seatdyn-slurm.XXXXXX")
-echo $$ >"$work/owner.pid"
-chmod 755 "$work"
 mkdir -p "$work/munge" "$work/state" "$work/spool"
 chmod 755 "$work/munge" # munged wants its socket's folder open to all (the key itself is 0400)
 
@@ -232,8 +233,24 @@ submit_array() { # submit_array ARRAY: prints the job id
     fail "sbatch of validate-array.sbatch refused"
   echo "${out%%;*}"
 }
-merge_after() { # merge_after JOBID: the dependent merge job, waited for; its exit status
-  timeout 120 sbatch --wait --dependency="afterok:$1" "$examples/merge.sbatch" >/dev/null
+job_state() { scontrol -o show job "$1" 2>/dev/null | grep -o 'JobState=[A-Z_]*' | head -n 1 | cut -d= -f2; }
+tasks_report() { # one "ArrayTaskId=K JobState=S ExitCode=E" per task of array job $1
+  scontrol -o show job 2>/dev/null | grep " ArrayJobId=$1 " |
+    awk '{ for (i = 1; i <= NF; i++) if ($i ~ /^(ArrayTaskId|JobState|ExitCode)=/) printf " %s", $i; print "" }'
+}
+submit_merge() { # submit_merge [SBATCH OPTIONS]: runs merge.sbatch, waits for it; prints its job id
+  local out
+  out=$(timeout 120 sbatch --parsable --wait "$@" "$examples/merge.sbatch") || true
+  [ -n "$out" ] || fail "sbatch of merge.sbatch refused"
+  echo "${out%%;*}"
+}
+merge_after() { # merge_after JOBID: the merge after array job JOBID; fails unless it completed
+  local mjid state
+  mjid=$(submit_merge --dependency="afterok:$1")
+  state=$(job_state "$mjid")
+  # A failed task cancels the merge (--kill-on-invalid-dep), and `sbatch --wait` then exits 0: ask the state.
+  [ "$state" = COMPLETED ] ||
+    fail "the merge job $mjid after array job $1 ended ${state:-unknown}; the array's tasks: $(tasks_report "$1" | sort -t= -k2 -n | paste -sd ";")"
 }
 same_as_whole() {
   local f
@@ -246,7 +263,7 @@ same_as_whole() {
 
 study_started=$(date +%s.%N)
 jid=$(submit_array 1-"$SHARDS")
-merge_after "$jid" || fail "the merge job after array job $jid did not succeed (a task failed, or the merge did)"
+merge_after "$jid"
 same_as_whole "4 shards"
 say "array $jid (4 tasks) + merge: $(ls "$STUDY/merged" | wc -l) files byte-identical to the unsharded run ($(elapsed "$study_started") s)"
 
@@ -254,16 +271,15 @@ say "array $jid (4 tasks) + merge: $(ls "$STUDY/merged" | wc -l) files byte-iden
 find "$STUDY" -path '*/shard-[124]/*' -printf '%p %T@\n' | sort >"$work/others.before"
 rm -f "$STUDY"/shard-3/*
 rm -rf "$STUDY/merged"
-if mjid=$(timeout 60 sbatch --parsable --wait "$examples/merge.sbatch"); then
-  fail "the merge succeeded with shard 3 missing"
-fi
-message=$(cat "$work/seatdyn-merge-${mjid%%;*}.out" 2>/dev/null) || fail "the refused merge job left no log"
+mjid=$(submit_merge)
+[ "$(job_state "$mjid")" = FAILED ] || fail "the merge with shard 3 missing ended $(job_state "$mjid"), not FAILED"
+message=$(cat "$work/seatdyn-merge-$mjid.out" 2>/dev/null) || fail "the refused merge job left no log"
 grep -q "array task 3" <<<"$message" || fail "the merge's message does not name task 3: $message"
 [ ! -e "$STUDY/merged" ] || fail "the refused merge wrote $STUDY/merged"
 say "merge without shard 3 refused: $(grep -m1 'array task 3' <<<"$message")"
 
 jid=$(submit_array 3)
-merge_after "$jid" || fail "the merge after re-running task 3 (job $jid) did not succeed"
+merge_after "$jid"
 find "$STUDY" -path '*/shard-[124]/*' -printf '%p %T@\n' | sort >"$work/others.after"
 cmp -s "$work/others.before" "$work/others.after" || fail "re-running task 3 touched other shards' files"
 same_as_whole "after re-running task 3"
