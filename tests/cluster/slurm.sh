@@ -203,21 +203,21 @@ ConstrainDevices=no
 EOF
 export SLURM_CONF=$work/slurm.conf
 
-wait_for() { # wait_for SECONDS WHAT COMMAND...: polls COMMAND every 0.2 s
-  local seconds=$1 what=$2 _
-  shift 2
+wait_for() { # wait_for SECONDS COMMAND...: polls COMMAND every 0.2 s; false if it never succeeds
+  local seconds=$1 _
+  shift
   for _ in $(seq $((seconds * 5))); do
     "$@" && return 0
     sleep 0.2
   done
-  fail "$what after $seconds s"
+  return 1
 }
 slurmctld -f "$SLURM_CONF" || fail "slurmctld did not start (see $work/slurmctld.log)"
-wait_for 20 "slurmctld wrote no pid file" test -s "$work/slurmctld.pid"
+wait_for 20 test -s "$work/slurmctld.pid" || fail "slurmctld wrote no pid file in 20 s (see $work/slurmctld.log)"
 slurmd -f "$SLURM_CONF" || fail "slurmd did not start (see $work/slurmd.log)"
-wait_for 20 "slurmd wrote no pid file" test -s "$work/slurmd.pid"
+wait_for 20 test -s "$work/slurmd.pid" || fail "slurmd wrote no pid file in 20 s (see $work/slurmd.log)"
 node_idle() { [ "$(sinfo -h -N -n "$node" -o %T 2>/dev/null)" = idle ]; }
-wait_for 60 "node $node is not idle in sinfo ($(sinfo -h -N -o '%N %T' 2>&1))" node_idle
+wait_for 60 node_idle || fail "node $node is not idle after 60 s: sinfo says $(sinfo -h -N -o '%N %T' 2>&1)"
 say "Slurm up: node $node, $cpus CPUs, controller port $ctld_port ($(elapsed "$started") s)"
 
 # --- The study: the example array (4 tasks, one CPU each, so two share the node at a time) + merge.
@@ -240,7 +240,7 @@ tasks_report() { # one "ArrayTaskId=K JobState=S ExitCode=E" per task of array j
 }
 submit_merge() { # submit_merge [SBATCH OPTIONS]: runs merge.sbatch, waits for it; prints its job id
   local out
-  out=$(timeout 120 sbatch --parsable --wait "$@" "$examples/merge.sbatch") || true
+  out=$(timeout 60 sbatch --parsable --wait "$@" "$examples/merge.sbatch") || true
   [ -n "$out" ] || fail "sbatch of merge.sbatch refused"
   echo "${out%%;*}"
 }
