@@ -378,11 +378,11 @@ fn bad_records_are_errors_naming_the_line() {
         .contains(":3: column `a`: `x` is not a number"));
     assert!(error_of("time_s,a\n0.0,1\n0.1\n0.2,3\n", "a").contains(":3: 1 cells"));
     assert!(
-        error_of("time_s,a\n0.0,1\n0.1,1\n0.2,1\n0.15,1\n0.3,1\n", "a")
+        error_of("time_s,a\n0.0,1\n0.001,1\n0.002,1\n0.0015,1\n0.003,1\n", "a")
             .contains(":5: time goes from")
     );
     assert!(
-        error_of("time_s,a\n0.0,1\n0.1,1\n0.2,1\n0.3,1\n0.5,1\n0.6,1\n", "a")
+        error_of("time_s,a\n0.0,1\n0.001,1\n0.002,1\n0.003,1\n0.005,1\n0.006,1\n", "a")
             .contains(":6: time step")
     );
 }
