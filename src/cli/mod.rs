@@ -52,18 +52,15 @@ pub fn progress_bar(duration_s: f64) -> indicatif::ProgressBar {
     bar
 }
 
-/// Writes a recording with `record` (a bare file name goes into `recordings/`) and says where it went.
+/// Writes a recording with `record` where [`simulate::recording_path`] puts it and says where it went. The
+/// library's errors name the file, so they are passed on as they are (said once).
 pub fn write_recording<E: std::error::Error + Send + Sync + 'static>(
     path: &Path,
     record: impl FnOnce(&Path) -> Result<(), E>,
 ) -> anyhow::Result<()> {
-    let path = simulate::recording_path(path);
-    record(&path).with_context(|| format!("cannot write the recording {}", path.display()))?;
-    eprintln!(
-        "recording written to {} (open it with `rerun {}`)",
-        path.display(),
-        path.display()
-    );
+    let path = simulate::recording_path(path)?;
+    record(&path)?;
+    eprintln!("recording written to {}", path.display());
     Ok(())
 }
 

@@ -21,7 +21,8 @@ pub struct ModesArgs {
     /// Also write mode shapes (`mode,dof,magnitude,phase_deg,real,imag`) to this CSV.
     #[arg(long)]
     pub shapes: Option<PathBuf>,
-    /// Write a Rerun recording animating each mode shape (`.rrd`; a bare name goes into `recordings/`).
+    /// Write a Rerun recording animating each mode shape (`.rrd`): a bare file name goes into `recordings/`
+    /// (created when missing), a path with a directory part is written exactly there.
     #[arg(long)]
     pub record: Option<PathBuf>,
     /// Mode-shape amplitude in the recording: the largest coordinate's excursion (m or rad).

@@ -51,7 +51,8 @@ pub struct SimulateArgs {
     /// Output CSV (written atomically); stdout when omitted.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
-    /// Write a Rerun recording (`.rrd`, atomically); a bare file name goes into `recordings/`.
+    /// Write a Rerun recording (`.rrd`, atomically): a bare file name goes into `recordings/` (created when
+    /// missing), a path with a directory part is written exactly there.
     #[arg(long)]
     pub record: Option<PathBuf>,
 }
@@ -107,11 +108,8 @@ pub fn run_simulation(
     Ok(traj)
 }
 
-/// A bare file name goes into `recordings/`.
-pub fn recording_path(path: &Path) -> PathBuf {
-    if path.parent().is_none_or(|p| p.as_os_str().is_empty()) {
-        Path::new("recordings").join(path)
-    } else {
-        path.to_path_buf()
-    }
+/// Where `--record PATH` is written: a bare file name goes into `recordings/` (created when missing), a
+/// path with a directory part exactly there (see `seatdyn::output::recording::resolve_path`).
+pub fn recording_path(path: &Path) -> Result<PathBuf, seatdyn::output::recording::RecordingError> {
+    seatdyn::output::recording::resolve_path(path, Path::new(""))
 }

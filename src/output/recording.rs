@@ -1,6 +1,7 @@
 //! Rerun recordings (`.rrd`, rerun 0.36.3): a simulated trajectory ([`record_trajectory`]) or the animated
 //! vibration modes ([`record_modes`]) of a posture, drawn in 3-D from the URDF visuals, with time series of
-//! inputs, sensor accelerations and support forces and a blueprint that lays them out.
+//! inputs, sensor accelerations and support and coupling forces, and a blueprint that lays them out with
+//! the 3-D view looking at the sagittal plane from the body's right (−y).
 //!
 //! The entity tree (docs/recordings.md has the full table):
 //!
@@ -9,40 +10,54 @@
 //! world/body/<body>                     Transform3D: the body frame (x, 0, z), pitch about +y
 //! world/body/<body>/{boxes,cylinders,spheres}   the URDF visuals in the body frame, static
 //! world/supports/<support>              Transform3D: the support frame (moved by its input)
-//! world/supports/<support>/surface      a thin box under the surface (its z axis is the normal), static
-//! world/couplings/<coupling>            LineStrips3D a→b, coloured by the normal force
-//! world/couplings/<coupling>/force      Arrows3D: the force the coupling exerts on the body
+//! world/supports/<support>/surface      a thin translucent box under the surface (its z axis is the normal), static
+//! world/couplings/<coupling>            LineStrips3D: a spring (zig-zag) from behind b's surface to the body point a,
+//!                                       coloured by force (trajectories) or by the mode's force change (modes)
+//! world/couplings/<coupling>/force      Arrows3D from a: the force on the body (trajectories) or the mode's change
+//!                                       of it (modes, scaled per mode); no arrow while lifted off / in tension
+//! world/couplings/<coupling>/tension    Points3D, modes only: a label while the linear mode puts a one-sided
+//!                                       contact in tension ("in tension (lift-off in the nonlinear body)")
+//! world/colour_scale                    Points3D: labelled colour swatches (the colour scale, N) beside the body
 //! world/sensors                         Points3D, labelled with the sensor names
 //! info                                  TextDocument (markdown), static
 //! plots/inputs/u_<channel>_<dir>        Scalars: input acceleration (m/s², rad/s²)
 //! plots/sensors/a_<sensor>_<x|z|pitch>  Scalars: sensor acceleration
 //! plots/supports/F_<support>_<x|z>      Scalars: force the support exerts on the body (N)
 //! plots/couplings/<coupling>_<normal|shear>   Scalars: coupling spring–damper force (N)
+//! plots/coordinates/q_<dof>             Scalars, modes only: coordinate − equilibrium (m or rad)
+//! modes/timeline                        StateChange, modes only: one labelled segment per mode
 //! ```
 //!
-//! Everything that moves is on the `sim_time` timeline (seconds); mode recordings also have a `frame`
-//! sequence timeline. Files are written atomically: rerun's file sink writes a hidden temporary file in the
-//! destination's directory, which is flushed, closed, synced and only then renamed over the destination.
+//! A series that is identically zero over the recording (e.g. `u_seat_x` when only z is excited) is not
+//! logged; `info` names the ones left out. Everything that moves is on the `sim_time` timeline (seconds);
+//! mode recordings also have a `frame` sequence timeline; the `log_time` timeline is disabled. Files are
+//! written atomically: rerun's file sink writes a hidden temporary file in the destination's directory,
+//! which is flushed, closed, synced and only then renamed over the destination.
 
 use std::f64::consts::PI;
 use std::fmt::Write as _;
 use std::fs::{self, File};
 use std::path::{Path, PathBuf};
 
+use rerun::blueprint::components::{Corner2D, Eye3DKind};
 use rerun::blueprint::{
-    Blueprint, Horizontal, Spatial3DView, TextDocumentView, TimePanel, TimeSeriesView, Vertical,
+    Blueprint, ContainerLike, Horizontal, Spatial3DView, StateTimelineView, Tabs,
+    TextDocumentView, TimePanel, TimeSeriesView, Vertical,
 };
-use rerun::log::TimeColumn;
+use rerun::external::re_log_types::BlueprintActivationCommand;
+use rerun::external::re_sdk_types::blueprint::archetypes::{EyeControls3D, PlotLegend, ScalarAxis};
+use rerun::log::{LogMsg, TimeColumn};
 use rerun::{
-    Angle, Arrows3D, Boxes3D, Color, Cylinders3D, Ellipsoids3D, EntityPath, EntityPathPart,
-    FillMode, LineStrips3D, Points3D, RecordingStream, RecordingStreamBuilder, RotationAxisAngle,
-    Scalars, SerializedComponentColumn, SeriesLines, TextDocument, Transform3D, ViewCoordinates,
+    Angle, Arrows3D, AsComponents, Boxes3D, Color, Cylinders3D, Ellipsoids3D, EntityPath,
+    EntityPathPart, FillMode, LineStrips3D, Points3D, RecordingStream, RecordingStreamBuilder,
+    RotationAxisAngle, Scalars, SerializedComponentBatch, SerializedComponentColumn, SeriesLines,
+    StateChange, TextDocument, Transform3D, ViewCoordinates,
 };
 
 use crate::analysis::trajectory::Trajectory;
 use crate::analysis::Mode;
 use crate::mechanics::system::CouplingEnd2;
-use crate::mechanics::{Placement, System};
+use crate::mechanics::{ContactLaw, Coordinates, Evaluation, InputMotion, Placement, System};
 use crate::model::{Direction, Geometry, Model, Pose2};
 use crate::output::atomic::temporary_sibling;
 
@@ -56,15 +71,34 @@ pub const DEFAULT_DIR: &str = "recordings";
 pub const SIMULATION_APP_ID: &str = "seatdyn-simulation";
 /// Rerun application id of mode recordings.
 pub const MODES_APP_ID: &str = "seatdyn-modes";
+/// The state a one-sided contact is labelled with where a linear mode puts it in tension.
+pub const TENSION_LABEL: &str = "in tension (lift-off in the nonlinear body)";
 
-/// Length (m) at which the largest coupling force of a recording is drawn.
+/// Length (m) at which the largest force of a recording (trajectories) or of a mode (modes) is drawn.
 const ARROW_LENGTH: f64 = 0.25;
 /// Thickness of the support slabs (m).
 const SLAB: f64 = 0.02;
-/// Radius of the coupling lines (m).
-const LINE_RADIUS: f32 = 0.006;
+/// Radius of the spring lines (m).
+const LINE_RADIUS: f32 = 0.004;
 /// Radius of the sensor points (m).
 const SENSOR_RADIUS: f32 = 0.012;
+/// Drawn length of a coupling's spring: from this far behind its `b` surface to the body point (m).
+const SPRING_LENGTH: f64 = 0.09;
+/// Half the width of the spring's zig-zag (m).
+const SPRING_WIDTH: f64 = 0.018;
+/// Zig-zag teeth per spring.
+const SPRING_TEETH: usize = 6;
+/// Radius of the colour-scale swatches (m) and their spacing (m).
+const SWATCH_RADIUS: f32 = 0.02;
+const SWATCH_STEP: f64 = 0.09;
+/// Colour of a one-sided contact lifted off (trajectories) or in tension (modes).
+const GREY: [u8; 3] = [150, 150, 150];
+/// Colour of the arrows of a modes recording (the mode's force change on the body).
+const MODE_ARROW: [u8; 3] = [250, 200, 40];
+
+fn rgb([r, g, b]: [u8; 3]) -> Color {
+    Color::from_rgb(r, g, b)
+}
 
 /// Why a recording could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -100,6 +134,34 @@ pub fn default_path(stem: &str) -> PathBuf {
     Path::new(DEFAULT_DIR).join(format!("{stem}.rrd"))
 }
 
+/// Where a recording asked for as `path` is written, relative to the directory `base` (the working
+/// directory: `Path::new("")`). A bare file name goes into `recordings/` under `base`, which is created when
+/// missing; a path with a directory part is written exactly there, and that directory must exist.
+pub fn resolve_path(path: &Path, base: &Path) -> Result<PathBuf, RecordingError> {
+    let bare = path.parent().is_none_or(|p| p.as_os_str().is_empty());
+    let (dir, out) = if bare {
+        let dir = base.join(DEFAULT_DIR);
+        fs::create_dir_all(&dir).map_err(|source| RecordingError::Io {
+            path: dir.clone(),
+            source,
+        })?;
+        (dir.clone(), dir.join(path))
+    } else {
+        let out = base.join(path);
+        (out.parent().map(Path::to_path_buf).unwrap_or_default(), out)
+    };
+    if !dir.is_dir() {
+        return Err(RecordingError::Io {
+            path: out,
+            source: std::io::Error::new(
+                std::io::ErrorKind::NotFound,
+                format!("no directory {}", dir.display()),
+            ),
+        });
+    }
+    Ok(out)
+}
+
 /// Writes a simulated trajectory of `sys` to the `.rrd` file `path` (atomically), named `name` in the
 /// viewer. See the module documentation for the entity paths.
 pub fn record_trajectory(
@@ -125,106 +187,143 @@ pub fn record_trajectory(
             )));
         }
     }
-    let times: Vec<f64> = traj.samples.iter().map(|s| s.t).collect();
-    let placements: Vec<Placement> = traj
-        .samples
-        .iter()
-        .map(|s| sys.placement(&s.q, &s.u))
-        .collect();
-    let forces: Vec<Vec<[f64; 2]>> = traj
-        .samples
-        .iter()
-        .map(|s| s.coupling_forces.clone())
-        .collect();
-    let duration = times.last().unwrap_or(&0.0) - times[0];
+    let s = &traj.samples;
+    let times: Vec<f64> = s.iter().map(|x| x.t).collect();
+    let placements: Vec<Placement> = s.iter().map(|x| sys.placement(&x.q, &x.u)).collect();
+    let duration = times[times.len() - 1] - times[0];
+    let scene = Scene::new(sys);
 
-    let blueprint = Blueprint::new(Horizontal::new([
-        Vertical::new([
-            Spatial3DView::new("body").with_origin("/world").into(),
-            TextDocumentView::new("about").with_origin("/info").into(),
+    // Couplings: colour by |normal force| up to the largest of the recording, arrows so that the largest
+    // force is ARROW_LENGTH long; a one-sided contact with no compression is lifted off (grey, no arrow).
+    let max_normal = s
+        .iter()
+        .flat_map(|x| &x.coupling_forces)
+        .map(|f| f[0].abs())
+        .fold(0.0, f64::max);
+    let max_force = s
+        .iter()
+        .flat_map(|x| &x.coupling_forces)
+        .map(|f| f[0].hypot(f[1]))
+        .fold(0.0, f64::max);
+    let looks: Vec<Vec<Look>> = s
+        .iter()
+        .zip(&placements)
+        .map(|(x, p)| {
+            x.coupling_forces
+                .iter()
+                .enumerate()
+                .map(|(c, &[fnorm, fshear])| {
+                    let lifted = model.couplings[c].unilateral
+                        && fnorm >= -1e-9 * max_normal.max(1.0);
+                    let colour = if lifted {
+                        rgb(GREY)
+                    } else {
+                        magnitude_colour(fnorm.abs(), max_normal)
+                    };
+                    let arrow = (!lifted).then(|| scene.force_on_body(p, c, [fnorm, fshear]));
+                    Look::new(colour, arrow, max_force, false)
+                })
+                .collect()
+        })
+        .collect();
+    let scale = magnitude_scale(max_normal, "lifted off");
+
+    let mut plots = Plots::default();
+    for i in 0..model.inputs.len() {
+        let col = format!("u_{}", model.input_name(i).replace(':', "_"));
+        let d = model.inputs[i].direction;
+        let title = match d {
+            Direction::Pitch => "input angular acceleration (rad/s²)",
+            _ => "input acceleration (m/s²)",
+        };
+        plots.add(
+            title,
+            &["plots", "inputs", &col],
+            &col,
+            unit_of(d),
+            s.iter().map(|x| x.udd[i]).collect(),
+        );
+    }
+    for (k, sensor) in model.sensors.iter().enumerate() {
+        for d in [Direction::X, Direction::Z, Direction::Pitch] {
+            let col = format!("a_{}_{}", sensor.name, d.as_str());
+            let title = match d {
+                Direction::Pitch => "sensor angular accelerations (rad/s²)",
+                _ => "sensor accelerations (m/s²)",
+            };
+            let values = s.iter().map(|x| x.sensor_accelerations[k][d.index()]);
+            plots.add(
+                title,
+                &["plots", "sensors", &col],
+                &col,
+                unit_of(d),
+                values.collect(),
+            );
+        }
+    }
+    for (k, coupling) in model.couplings.iter().enumerate() {
+        for (j, d) in ["normal", "shear"].into_iter().enumerate() {
+            let col = format!("{}_{d}", coupling.name);
+            let title = format!("coupling {d} forces (N{})", ["; < 0 presses", ""][j]);
+            let values = s.iter().map(|x| x.coupling_forces[k][j]);
+            plots.add(
+                &title,
+                &["plots", "couplings", &col],
+                &col,
+                "N",
+                values.collect(),
+            );
+        }
+    }
+    for (k, support) in model.supports.iter().enumerate() {
+        for (j, d) in ["x", "z"].into_iter().enumerate() {
+            let col = format!("F_{}_{d}", support.name);
+            let title = ["support forces on the body, x (N)", "support forces on the body, z (N)"][j];
+            let values = s.iter().map(|x| x.support_forces[k][j]);
+            plots.add(
+                title,
+                &["plots", "supports", &col],
+                &col,
+                "N",
+                values.collect(),
+            );
+        }
+    }
+
+    let mut props = ViewProperties::default();
+    let body = props.view(
+        Spatial3DView::new("body (seen from its right, −y)").with_origin("/world"),
+        &[("EyeControls3D", &scene.side_camera())],
+    );
+    let (first, second): (Vec<_>, Vec<_>) = plots
+        .plots
+        .iter()
+        .partition(|p| p.title.starts_with("sensor") || p.title.starts_with("input"));
+    let blueprint = Blueprint::new(
+        Horizontal::new([
+            Vertical::new([
+                body,
+                TextDocumentView::new("about").with_origin("/info").into(),
+            ])
+            .with_row_shares([5.0, 1.0])
+            .into(),
+            Vertical::new([
+                Tabs::new(first.iter().map(|p| p.view(&mut props))).into(),
+                Tabs::new(second.iter().map(|p| p.view(&mut props))).into(),
+            ])
+            .into(),
         ])
-        .with_row_shares([5.0, 1.0])
-        .into(),
-        Vertical::new([
-            TimeSeriesView::new("inputs (m/s², rad/s²)")
-                .with_origin("/plots/inputs")
-                .into(),
-            TimeSeriesView::new("sensor accelerations (m/s², rad/s²)")
-                .with_origin("/plots/sensors")
-                .into(),
-            TimeSeriesView::new("support forces on the body (N)")
-                .with_origin("/plots/supports")
-                .into(),
-            TimeSeriesView::new("coupling forces (N; normal < 0 presses)")
-                .with_origin("/plots/couplings")
-                .into(),
-        ])
-        .into(),
-    ]))
+        .with_column_shares([3.0, 2.0]),
+    )
     .with_time_panel(TimePanel::new().with_timeline(SIM_TIME));
 
-    write_atomically(path, SIMULATION_APP_ID, name, blueprint, |rec| {
-        let scene = Scene::new(sys);
-        scene.log_static(rec)?;
+    let app = (SIMULATION_APP_ID, name);
+    write_atomically(path, app, &blueprint, &props, |rec| {
         let index = || vec![TimeColumn::new_duration_secs(SIM_TIME, times.clone())];
-        scene.log_motion(rec, &index, &placements, &forces)?;
-
-        // Time series, named like the simulation CSV columns.
-        let s = &traj.samples;
-        for i in 0..model.inputs.len() {
-            let col = format!("u_{}", model.input_name(i).replace(':', "_"));
-            let unit = unit_of(model.inputs[i].direction);
-            series(
-                rec,
-                &format!("plots/inputs/{col}"),
-                &col,
-                unit,
-                &index,
-                s.iter().map(|x| x.udd[i]),
-            )?;
-        }
-        for (k, sensor) in model.sensors.iter().enumerate() {
-            for d in [Direction::X, Direction::Z, Direction::Pitch] {
-                let col = format!("a_{}_{}", sensor.name, d.as_str());
-                let values = s.iter().map(|x| x.sensor_accelerations[k][d.index()]);
-                series(
-                    rec,
-                    &format!("plots/sensors/{col}"),
-                    &col,
-                    unit_of(d),
-                    &index,
-                    values,
-                )?;
-            }
-        }
-        for (k, support) in model.supports.iter().enumerate() {
-            for (j, d) in ["x", "z"].into_iter().enumerate() {
-                let col = format!("F_{}_{d}", support.name);
-                let values = s.iter().map(|x| x.support_forces[k][j]);
-                series(
-                    rec,
-                    &format!("plots/supports/{col}"),
-                    &col,
-                    "N",
-                    &index,
-                    values,
-                )?;
-            }
-        }
-        for (k, coupling) in model.couplings.iter().enumerate() {
-            for (j, d) in ["normal", "shear"].into_iter().enumerate() {
-                let col = format!("{}_{d}", coupling.name);
-                let values = s.iter().map(|x| x.coupling_forces[k][j]);
-                series(
-                    rec,
-                    &format!("plots/couplings/{col}"),
-                    &col,
-                    "N",
-                    &index,
-                    values,
-                )?;
-            }
-        }
+        scene.log_static(rec)?;
+        scene.log_colour_scale(rec, &scale)?;
+        scene.log_motion(rec, &index, &placements, &looks)?;
+        plots.log(rec, &index)?;
 
         let mut info = String::new();
         let _ = writeln!(info, "# {name}\n");
@@ -236,7 +335,8 @@ pub fn record_trajectory(
             times[0],
             times[times.len() - 1]
         );
-        info.push_str(&scene.legend());
+        info.push_str(&plots.dropped_note());
+        info.push_str(&scene.legend(false));
         rec.log_static("info", &TextDocument::from_markdown(info))?;
         Ok(())
     })
@@ -249,6 +349,12 @@ pub fn record_trajectory(
 /// animated at its undamped frequency. Damping is not animated (the amplitude stays constant).
 /// On `sim_time` the modes follow one another in physical time; on `frame` every mode gets the same number
 /// of frames.
+///
+/// The couplings show what the linear mode means: the change of each coupling's force, linearised about
+/// the static equilibrium (stiffness and damping, contacts kept closed), is drawn as an arrow on the body
+/// (the largest of each mode ARROW_LENGTH long) and colours the spring (blue unloads, red presses harder).
+/// A one-sided contact whose static preload plus that change would pull is labelled
+/// [`TENSION_LABEL`] and drawn grey, with no arrow.
 pub fn record_modes(
     sys: &System,
     modes: &[Mode],
@@ -284,65 +390,117 @@ pub fn record_modes(
     let u = vec![0.0; model.inputs.len()];
     let eq = &sys.equilibrium;
     let per_mode = cycles * frames_per_cycle;
+    let scene = Scene::new(sys);
+    let preload = linear_coupling_forces(sys, &vec![0.0; n], &vec![0.0; n], 0.0);
 
     let mut times = Vec::new();
     let mut frames = Vec::new();
     let mut placements = Vec::new();
-    let mut forces = Vec::new();
+    let mut looks = Vec::new();
+    let mut scales = Vec::new();
     let mut deviations: Vec<Vec<f64>> = vec![Vec::new(); n];
     let mut segment_start = 0.0;
     for (k, mode) in modes.iter().enumerate() {
         let f = animation_frequency(mode);
+        let omega = 2.0 * PI * f;
+        let first = placements.len();
+        let mut changes = Vec::with_capacity(per_mode);
         for i in 0..per_mode {
             let phi = 2.0 * PI * i as f64 / frames_per_cycle as f64;
             let (s, c) = phi.sin_cos();
-            let q: Vec<f64> = (0..n)
-                .map(|j| {
-                    let z = mode.shape[j];
-                    eq[j] + scale * (z.re * c - z.im * s)
-                })
+            let d: Vec<f64> = (0..n)
+                .map(|j| scale * (mode.shape[j].re * c - mode.shape[j].im * s))
                 .collect();
+            let dd: Vec<f64> = (0..n)
+                .map(|j| -scale * omega * (mode.shape[j].re * s + mode.shape[j].im * c))
+                .collect();
+            let q: Vec<f64> = (0..n).map(|j| eq[j] + d[j]).collect();
             for j in 0..n {
-                deviations[j].push(q[j] - eq[j]);
+                deviations[j].push(d[j]);
             }
-            times.push(segment_start + phi / (2.0 * PI * f));
+            times.push(segment_start + phi / omega);
             frames.push((k * per_mode + i) as i64);
-            let ev = sys.static_evaluation(&q);
-            forces.push(
-                ev.couplings
-                    .iter()
-                    .map(|c| [c.normal_force, c.shear_force])
-                    .collect::<Vec<_>>(),
-            );
+            changes.push(linear_coupling_forces(sys, &d, &dd, 1e-3));
             placements.push(sys.placement(&q, &u));
         }
+        // Per mode: colours up to the largest |Δ normal force|, arrows up to the largest Δ force.
+        let raw: Vec<Vec<(bool, [f64; 2], f64)>> = changes
+            .iter()
+            .zip(&placements[first..])
+            .map(|(df, p)| {
+                df.iter()
+                    .enumerate()
+                    .map(|(c, &d)| {
+                        let tension = model.couplings[c].unilateral && preload[c][0] + d[0] > 0.0;
+                        (tension, scene.force_on_body(p, c, d), d[0])
+                    })
+                    .collect()
+            })
+            .collect();
+        let max_dn = raw.iter().flatten().map(|r| r.2.abs()).fold(0.0, f64::max);
+        let max_arrow = raw
+            .iter()
+            .flatten()
+            .filter(|r| !r.0)
+            .map(|r| r.1[0].hypot(r.1[1]))
+            .fold(0.0, f64::max);
+        for row in raw {
+            let look = |(tension, v, dn): (bool, [f64; 2], f64)| {
+                let colour = if tension { rgb(GREY) } else { change_colour(dn, max_dn) };
+                Look {
+                    arrow_colour: rgb(MODE_ARROW),
+                    ..Look::new(colour, (!tension).then_some(v), max_arrow, tension)
+                }
+            };
+            looks.push(row.into_iter().map(look).collect());
+        }
+        scales.push(change_scale(max_dn, max_arrow));
         segment_start += cycles as f64 / f;
     }
 
-    let blueprint = Blueprint::new(Horizontal::new([
-        Vertical::new([
-            Spatial3DView::new("mode shape")
-                .with_origin("/world")
-                .into(),
-            TextDocumentView::new("current mode")
-                .with_origin("/modes/current")
-                .into(),
+    let mut plots = Plots::default();
+    for (j, dof) in model.dofs.iter().enumerate() {
+        let col = format!("q_{}", dof.name);
+        let (title, unit) = if dof.is_angle() {
+            ("rotations − equilibrium (rad)", "rad")
+        } else {
+            ("translations − equilibrium (m)", "m")
+        };
+        let values = std::mem::take(&mut deviations[j]);
+        plots.add(title, &["plots", "coordinates", &col], &col, unit, values);
+    }
+
+    let mut props = ViewProperties::default();
+    let shape_view = props.view(
+        Spatial3DView::new("mode shape (seen from the right, −y)").with_origin("/world"),
+        &[("EyeControls3D", &scene.side_camera())],
+    );
+    let blueprint = Blueprint::new(
+        Horizontal::new([
+            Vertical::new([
+                shape_view,
+                TextDocumentView::new("current mode")
+                    .with_origin("/modes/current")
+                    .into(),
+            ])
+            .with_row_shares([5.0, 1.0])
+            .into(),
+            Vertical::new([
+                StateTimelineView::new("modes (one segment per mode)")
+                    .with_origin("/modes/timeline")
+                    .into(),
+                Tabs::new(plots.plots.iter().map(|p| p.view(&mut props))).into(),
+                TextDocumentView::new("modes").with_origin("/info").into(),
+            ])
+            .with_row_shares([1.0, 3.0, 3.0])
+            .into(),
         ])
-        .with_row_shares([5.0, 1.0])
-        .into(),
-        Vertical::new([
-            TimeSeriesView::new("coordinates − equilibrium (m, rad)")
-                .with_origin("/plots/coordinates")
-                .into(),
-            TextDocumentView::new("modes").with_origin("/info").into(),
-        ])
-        .into(),
-    ]))
+        .with_column_shares([3.0, 2.0]),
+    )
     .with_time_panel(TimePanel::new().with_timeline(FRAME));
 
     let name = format!("{} modes", model.name);
-    write_atomically(path, MODES_APP_ID, &name, blueprint, |rec| {
-        let scene = Scene::new(sys);
+    write_atomically(path, (MODES_APP_ID, &name), &blueprint, &props, |rec| {
         scene.log_static(rec)?;
         let index = || {
             vec![
@@ -350,22 +508,11 @@ pub fn record_modes(
                 TimeColumn::new_sequence(FRAME, frames.clone()),
             ]
         };
-        scene.log_motion(rec, &index, &placements, &forces)?;
-        for (j, dof) in model.dofs.iter().enumerate() {
-            let col = format!("q_{}", dof.name);
-            let unit = if dof.is_angle() { "rad" } else { "m" };
-            let values = deviations[j].iter().copied();
-            series(
-                rec,
-                &format!("plots/coordinates/{col}"),
-                &col,
-                unit,
-                &index,
-                values,
-            )?;
-        }
+        scene.log_motion(rec, &index, &placements, &looks)?;
+        plots.log(rec, &index)?;
 
-        // One annotation per mode, at its first frame: the text panel and a label above the head.
+        // One annotation per mode, at its first frame: the text panel, a label above the head, the mode's
+        // segment of the state timeline and its colour scale.
         let label_at = scene.label_point();
         for (k, mode) in modes.iter().enumerate() {
             let first = k * per_mode;
@@ -376,20 +523,24 @@ pub fn record_modes(
                 "modes/current",
                 &TextDocument::from_markdown(format!(
                     "## {text}\n\nundamped {:.3} Hz, eigenvalue {:.4} {:+.4}j rad/s; animated at {:.3} Hz, \
-                     amplitude {scale} (m or rad) on the largest coordinate.",
+                     amplitude {scale} (m or rad) on the largest coordinate; frames {}–{}.",
                     mode.undamped_frequency_hz,
                     mode.eigenvalue.re,
                     mode.eigenvalue.im,
-                    animation_frequency(mode)
+                    animation_frequency(mode),
+                    first,
+                    first + per_mode - 1
                 )),
             )?;
             rec.log(
                 "world/mode_label",
                 &Points3D::new([label_at])
-                    .with_labels([text])
+                    .with_labels([text.clone()])
                     .with_radii([0.001f32])
                     .with_show_labels(true),
             )?;
+            rec.log("modes/timeline", &StateChange::single(text))?;
+            scene.log_colour_scale(rec, &scales[k])?;
         }
         rec.reset_time();
 
@@ -399,8 +550,8 @@ pub fn record_modes(
         let _ = writeln!(
             info,
             "Each mode is shown for {cycles} cycle(s) of {frames_per_cycle} frames (`{FRAME}` timeline: \
-             {per_mode} frames per mode; `{SIM_TIME}`: the modes one after another in physical time), \
-             q = q_eq + {scale}·Re(shape·e^(jωt)).\n"
+             {per_mode} frames per mode, one segment per mode in the modes timeline above; `{SIM_TIME}`: the \
+             modes one after another in physical time), q = q_eq + {scale}·Re(shape·e^(jωt)).\n"
         );
         info.push_str("| mode | frequency (Hz) | damping ratio | undamped (Hz) | frames |\n");
         info.push_str("|---:|---:|---:|---:|---|\n");
@@ -417,10 +568,231 @@ pub fn record_modes(
             );
         }
         info.push('\n');
-        info.push_str(&scene.legend());
+        info.push_str(&plots.dropped_note());
+        info.push_str(&scene.legend(true));
         rec.log_static("info", &TextDocument::from_markdown(info))?;
         Ok(())
     })
+}
+
+/// How one coupling is drawn at one instant.
+#[derive(Debug, Clone, Copy)]
+struct Look {
+    /// Colour of the spring and its arrow.
+    colour: Color,
+    /// The arrow on the body (seat-frame x, z, m as drawn), if any.
+    arrow: Option<[f64; 2]>,
+    /// Colour of the arrow.
+    arrow_colour: Color,
+    /// A one-sided contact the linear mode puts in tension (labelled).
+    tension: bool,
+}
+
+impl Look {
+    /// An arrow `force` (N) drawn so that `largest` is ARROW_LENGTH long.
+    fn new(colour: Color, force: Option<[f64; 2]>, largest: f64, tension: bool) -> Look {
+        let k = ARROW_LENGTH / largest.max(1e-12);
+        Look {
+            colour,
+            arrow: force.map(|f| f.map(|x| x * k)),
+            arrow_colour: colour,
+            tension,
+        }
+    }
+}
+
+/// The coupling forces [normal, shear] (N) of the linear model at deviation `d` from the equilibrium with
+/// rate `dd`: for `h` > 0 the change from the static preload, (f(q_eq + h·d, h·ḋ) − f(q_eq − h·d, −h·ḋ))/2h
+/// with contacts kept closed (exact for the linearisation up to O(h²)); for `h` = 0 the preload itself.
+fn linear_coupling_forces(sys: &System, d: &[f64], dd: &[f64], h: f64) -> Vec<[f64; 2]> {
+    let n = sys.model.ndof();
+    let zu = vec![0.0; sys.model.inputs.len()];
+    let zero = vec![0.0; n];
+    let at = |sign: f64| -> Vec<[f64; 2]> {
+        let q: Vec<f64> = (0..n)
+            .map(|j| sys.equilibrium[j] + sign * h * d[j])
+            .collect();
+        let qd: Vec<f64> = dd.iter().map(|v| sign * h * v).collect();
+        let mut out = Evaluation::default();
+        sys.evaluate(
+            Coordinates {
+                q: &q,
+                qd: &qd,
+                qdd: &zero,
+            },
+            InputMotion { u: &zu, ud: &zu },
+            ContactLaw::Bilateral,
+            &mut out,
+        );
+        out.couplings
+            .iter()
+            .map(|c| [c.normal_force, c.shear_force])
+            .collect()
+    };
+    if h == 0.0 {
+        return at(0.0);
+    }
+    at(1.0)
+        .iter()
+        .zip(at(-1.0))
+        .map(|(p, m)| [(p[0] - m[0]) / (2.0 * h), (p[1] - m[1]) / (2.0 * h)])
+        .collect()
+}
+
+/// A colour scale drawn in the 3-D view: a title and (colour, label) entries.
+struct ColourScale {
+    title: String,
+    entries: Vec<(Color, String)>,
+}
+
+/// |normal force| from 0 (blue) to `max` (red) in five steps, and grey for `grey`.
+fn magnitude_scale(max: f64, grey: &str) -> ColourScale {
+    let mut entries: Vec<(Color, String)> = (0..5)
+        .rev()
+        .map(|i| {
+            let f = max * i as f64 / 4.0;
+            (magnitude_colour(f, max), format!("{f:.0} N"))
+        })
+        .collect();
+    entries.push((rgb(GREY), grey.to_string()));
+    ColourScale {
+        title: "|normal force|".into(),
+        entries,
+    }
+}
+
+/// Δ normal force of a mode from −`max` (presses harder, red) to +`max` (unloads, blue), grey in tension.
+fn change_scale(max: f64, max_arrow: f64) -> ColourScale {
+    let entries = vec![
+        (change_colour(-max, max), format!("{max:.1} N more pressure")),
+        (change_colour(-0.5 * max, max), format!("{:.1} N", 0.5 * max)),
+        (change_colour(0.0, max), "0 N".to_string()),
+        (change_colour(0.5 * max, max), format!("{:.1} N", 0.5 * max)),
+        (change_colour(max, max), format!("{max:.1} N unloads")),
+        (rgb(GREY), TENSION_LABEL.to_string()),
+    ];
+    ColourScale {
+        title: format!("Δ normal force in this mode (arrow {ARROW_LENGTH} m = {max_arrow:.1} N)"),
+        entries,
+    }
+}
+
+/// Time series grouped into plots, one per quantity family and unit, leaving out those identically zero.
+#[derive(Default)]
+struct Plots {
+    plots: Vec<Plot>,
+    /// Names of the series left out (identically zero).
+    dropped: Vec<String>,
+}
+
+struct Plot {
+    title: String,
+    /// (entity path, legend name, values).
+    series: Vec<(EntityPath, String, Vec<f64>)>,
+}
+
+impl Plots {
+    fn add(&mut self, title: &str, path: &[&str], column: &str, unit: &str, values: Vec<f64>) {
+        if values.iter().all(|v| *v == 0.0) {
+            self.dropped.push(column.to_string());
+            return;
+        }
+        let k = match self.plots.iter().position(|p| p.title == title) {
+            Some(k) => k,
+            None => {
+                self.plots.push(Plot {
+                    title: title.to_string(),
+                    series: Vec::new(),
+                });
+                self.plots.len() - 1
+            }
+        };
+        let series = (entity(path), format!("{column} ({unit})"), values);
+        self.plots[k].series.push(series);
+    }
+
+    /// Logs every series (Scalars, columnar) with a static SeriesLines name.
+    fn log(
+        &self,
+        rec: &RecordingStream,
+        index: &dyn Fn() -> Vec<TimeColumn>,
+    ) -> Result<(), rerun::RecordingStreamError> {
+        for (path, name, values) in self.plots.iter().flat_map(|p| &p.series) {
+            rec.log_static(path.clone(), &SeriesLines::new().with_names([name.clone()]))?;
+            let columns = Scalars::new(values.clone()).columns_of_unit_batches()?;
+            rec.send_columns(path.clone(), index(), columns)?;
+        }
+        Ok(())
+    }
+
+    fn dropped_note(&self) -> String {
+        if self.dropped.is_empty() {
+            return String::new();
+        }
+        format!(
+            "Not plotted (identically zero over the recording): {}.\n\n",
+            self.dropped
+                .iter()
+                .map(|d| format!("`{d}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    }
+}
+
+impl Plot {
+    /// A time-series view of this plot's entities, its legend in the top left corner above the data: the
+    /// value axis is given head room for the legend's rows.
+    fn view(&self, props: &mut ViewProperties) -> ContainerLike {
+        let (lo, hi) = self
+            .series
+            .iter()
+            .flat_map(|s| &s.2)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                (lo.min(*v), hi.max(*v))
+            });
+        let span = if hi > lo { hi - lo } else { lo.abs().max(1.0) };
+        let room = (0.09 * self.series.len() as f64 + 0.06).min(0.7);
+        let bottom = lo - 0.04 * span;
+        let top = bottom + (hi + 0.02 * span - bottom) / (1.0 - room);
+        let view = TimeSeriesView::new(self.title.clone())
+            .with_contents(self.series.iter().map(|s| s.0.to_string()));
+        props.view(
+            view,
+            &[
+                (
+                    "PlotLegend",
+                    &PlotLegend::new().with_corner(Corner2D::LeftTop),
+                ),
+                ("ScalarAxis", &ScalarAxis::new().with_range([bottom, top])),
+            ],
+        )
+    }
+}
+
+/// View properties the Rust blueprint API of rerun 0.36.3 has no setter for (the 3-D eye, plot legends,
+/// value axes), logged into the blueprint next to the views they belong to (`view/<id>/<Archetype>`, as the
+/// Python SDK does).
+#[derive(Default)]
+struct ViewProperties(Vec<(EntityPath, Vec<SerializedComponentBatch>)>);
+
+impl ViewProperties {
+    fn view(
+        &mut self,
+        view: impl Into<ContainerLike>,
+        properties: &[(&str, &dyn AsComponents)],
+    ) -> ContainerLike {
+        let view = view.into();
+        if let ContainerLike::View(v) = &view {
+            for (name, archetype) in properties {
+                let path = v
+                    .blueprint_path()
+                    .join(&EntityPath::from_single_string(*name));
+                self.0.push((path, archetype.as_serialized_batches()));
+            }
+        }
+        view
+    }
 }
 
 /// The frequency a mode is animated at (Hz): damped, else undamped, else 1 Hz (a rigid-body mode).
@@ -489,34 +861,65 @@ fn entity(parts: &[&str]) -> EntityPath {
     EntityPath::new(parts.iter().map(|p| EntityPathPart::new(*p)).collect())
 }
 
-/// Logs one time series (Scalars, columnar) with a static SeriesLines name.
-fn series(
-    rec: &RecordingStream,
-    path: &str,
-    column: &str,
-    unit: &str,
-    index: &dyn Fn() -> Vec<TimeColumn>,
-    values: impl Iterator<Item = f64>,
-) -> Result<(), rerun::RecordingStreamError> {
-    let parts: Vec<&str> = path.split('/').collect();
-    let path = entity(&parts);
-    rec.log_static(
-        path.clone(),
-        &SeriesLines::new().with_names([format!("{column} ({unit})")]),
-    )?;
-    let values: Vec<f64> = values.collect();
-    let n = values.len();
-    let columns = Scalars::new(values).columns_of_unit_batches()?;
-    debug_assert_eq!(n, index()[0].num_rows());
-    rec.send_columns(path, index(), columns)
+/// The blueprint's messages with `props` added to its store, ready for `RecordingStream::send_blueprint`.
+/// The Rust SDK builds a blueprint's messages only inside `Blueprint::send`, so it is sent to an in-memory
+/// stream first and the messages of its blueprint store are taken from there.
+fn blueprint_messages(
+    app_id: &'static str,
+    blueprint: &Blueprint,
+    props: &ViewProperties,
+) -> Result<(Vec<LogMsg>, BlueprintActivationCommand), String> {
+    let e = |e: rerun::RecordingStreamError| e.to_string();
+    let (mem, storage) = RecordingStreamBuilder::new(app_id)
+        .enabled(true)
+        .memory()
+        .map_err(e)?;
+    blueprint.send(&mem, Default::default()).map_err(e)?;
+    let msgs = storage.take();
+    let store = msgs
+        .iter()
+        .find_map(|m| match m {
+            LogMsg::SetStoreInfo(info) if info.info.store_id.is_blueprint() => {
+                Some(info.info.store_id.clone())
+            }
+            _ => None,
+        })
+        .ok_or("the blueprint has no store")?;
+    let mut out: Vec<LogMsg> = msgs
+        .into_iter()
+        .filter(|m| !matches!(m, LogMsg::BlueprintActivationCommand(_)) && m.store_id() == &store)
+        .collect();
+    let (bp, bp_storage) = RecordingStreamBuilder::new(app_id)
+        .recording_id(store.recording_id().clone())
+        .blueprint()
+        .enabled(true)
+        .memory()
+        .map_err(e)?;
+    bp.set_log_time_enabled(false);
+    bp.set_time_sequence("blueprint", 0);
+    for (path, batches) in &props.0 {
+        bp.log_serialized_batches(path.clone(), false, batches.iter().cloned())
+            .map_err(e)?;
+    }
+    out.extend(bp_storage.take().into_iter().filter_map(|m| match m {
+        LogMsg::ArrowMsg(_, arrow) => Some(LogMsg::ArrowMsg(store.clone(), arrow)),
+        _ => None,
+    }));
+    let activation = BlueprintActivationCommand {
+        blueprint_id: store,
+        make_active: true,
+        make_default: true,
+    };
+    Ok((out, activation))
 }
 
-/// Writes a recording to a temporary sibling of `path` with rerun's file sink, then renames it over `path`.
+/// Writes a recording (application id and name `app`) to a temporary sibling of `path` with rerun's file
+/// sink, then renames it over `path`.
 fn write_atomically(
     path: &Path,
-    app_id: &'static str,
-    name: &str,
-    blueprint: Blueprint,
+    app: (&'static str, &str),
+    blueprint: &Blueprint,
+    props: &ViewProperties,
     fill: impl FnOnce(&RecordingStream) -> Result<(), rerun::RecordingStreamError>,
 ) -> Result<(), RecordingError> {
     let tmp = temporary_sibling(path);
@@ -525,12 +928,15 @@ fn write_atomically(
         message: e.to_string(),
     };
     let result = (|| {
-        let rec = RecordingStreamBuilder::new(app_id)
-            .recording_name(name)
+        let (msgs, activation) =
+            blueprint_messages(app.0, blueprint, props).map_err(|e| rerun_err(&e))?;
+        let rec = RecordingStreamBuilder::new(app.0)
+            .recording_name(app.1)
             .enabled(true) // a file the user asked for is written whatever RERUN=off says
-            .with_blueprint(blueprint)
             .save(&tmp)
             .map_err(|e| rerun_err(&e))?;
+        rec.set_log_time_enabled(false);
+        rec.send_blueprint(msgs, activation);
         fill(&rec).map_err(|e| rerun_err(&e))?;
         rec.flush_blocking().map_err(|e| rerun_err(&e))?;
         drop(rec); // closes the file sink: its writer thread writes the footer and exits
@@ -556,8 +962,13 @@ fn write_atomically(
 /// The static drawing of a model and how to log its motion.
 struct Scene<'a> {
     sys: &'a System,
-    /// y of the plane the couplings and sensors are drawn in: beside the body, on its right (−y).
+    /// y of the plane the couplings, sensors and colour scale are drawn in: beside the body on its right
+    /// (−y), between the body and the side camera.
     side_y: f64,
+    /// Half the width of the support slabs (m): the body's half width and a little.
+    slab_half_width: f64,
+    /// Bounding box of the drawing at equilibrium in the sagittal plane: [x_min, z_min, x_max, z_max].
+    bounds: [f64; 4],
 }
 
 impl<'a> Scene<'a> {
@@ -576,17 +987,69 @@ impl<'a> Scene<'a> {
                     }
             })
             .fold(0.1, f64::max);
-        Scene {
+        let mut scene = Scene {
             sys,
-            side_y: -(half_width + 0.04),
-        }
+            side_y: -(half_width + 0.06),
+            slab_half_width: half_width + 0.02,
+            bounds: [0.0; 4],
+        };
+        scene.bounds = scene.equilibrium_bounds();
+        scene
     }
 
     fn model(&self) -> &Model {
         &self.sys.model
     }
 
-    /// View coordinates, body visuals, support slabs, sensor labels.
+    /// The sagittal-plane box around the body visuals and the support slabs at equilibrium.
+    fn equilibrium_bounds(&self) -> [f64; 4] {
+        let u = vec![0.0; self.model().inputs.len()];
+        let p = self.sys.placement(&self.sys.equilibrium, &u);
+        let mut b = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
+        let mut add = |[x, z]: [f64; 2], r: f64| {
+            b = [b[0].min(x - r), b[1].min(z - r), b[2].max(x + r), b[3].max(z + r)];
+        };
+        for (body, pose) in self.model().bodies.iter().zip(&p.bodies) {
+            for v in &body.visuals {
+                let r = match v.geometry {
+                    Geometry::Box(s) => 0.5 * s[0].hypot(s[2]),
+                    Geometry::Cylinder { radius, length } => radius.hypot(0.5 * length),
+                    Geometry::Sphere(r) => r,
+                };
+                add(pose.apply([v.origin.x, v.origin.z]), r);
+            }
+        }
+        for (s, pose) in p.supports.iter().enumerate() {
+            let (x0, x1) = self.support_extent(s);
+            add(pose.apply([x0, 0.0]), SLAB);
+            add(pose.apply([x1, 0.0]), SLAB);
+        }
+        if !b[0].is_finite() {
+            return [-0.5, 0.0, 0.5, 1.0];
+        }
+        b
+    }
+
+    /// Where the colour scale is drawn: a column in front of the body (+x), from its top down.
+    fn scale_origin(&self) -> [f64; 2] {
+        [self.bounds[2] + 0.15, self.bounds[3]]
+    }
+
+    /// An orbit eye on the −y side looking at the sagittal plane (+y into the screen, z up), far enough
+    /// to frame the body, its supports and the colour scale.
+    fn side_camera(&self) -> EyeControls3D {
+        let [x0, z0, x1, z1] = self.bounds;
+        let x1 = x1 + 0.5; // the colour scale and its labels
+        let (cx, cz) = (0.5 * (x0 + x1), 0.5 * (z0 + z1));
+        let distance = 1.25 * (x1 - x0).max(z1 - z0) + 0.3;
+        EyeControls3D::new()
+            .with_kind(Eye3DKind::Orbital)
+            .with_position([cx as f32, (self.side_y - distance) as f32, cz as f32])
+            .with_look_target([cx as f32, 0.0, cz as f32])
+            .with_eye_up([0.0f32, 0.0, 1.0])
+    }
+
+    /// View coordinates, body visuals, support slabs, sensor labels, coupling names.
     fn log_static(&self, rec: &RecordingStream) -> Result<(), rerun::RecordingStreamError> {
         rec.log_static("world", &ViewCoordinates::FLU())?;
         for body in &self.model().bodies {
@@ -641,7 +1104,6 @@ impl<'a> Scene<'a> {
                 )?;
             }
         }
-        let width = (2.0 * self.side_y.abs() + 0.1).max(0.5);
         for (s, support) in self.model().supports.iter().enumerate() {
             let (x0, x1) = self.support_extent(s);
             rec.log_static(
@@ -650,11 +1112,12 @@ impl<'a> Scene<'a> {
                     [[(0.5 * (x0 + x1)) as f32, 0.0, (-0.5 * SLAB) as f32]],
                     [[
                         (0.5 * (x1 - x0)) as f32,
-                        (0.5 * width) as f32,
+                        self.slab_half_width as f32,
                         (0.5 * SLAB) as f32,
                     ]],
                 )
-                .with_colors([Color::from_unmultiplied_rgba(150, 140, 125, 255)])
+                // translucent, so a backrest or wheel does not hide the body when the view is turned
+                .with_colors([Color::from_unmultiplied_rgba(150, 140, 125, 110)])
                 .with_fill_mode(FillMode::Solid)
                 .with_labels([support.name.clone()])
                 .with_show_labels(false),
@@ -679,8 +1142,47 @@ impl<'a> Scene<'a> {
                     .with_radii([LINE_RADIUS])
                     .with_show_labels(false),
             )?;
+            rec.log_static(
+                entity(&["world", "couplings", &c.name, "tension"]),
+                &Points3D::update_fields()
+                    .with_radii([0.01f32])
+                    .with_colors([rgb(GREY)])
+                    .with_show_labels(true),
+            )?;
         }
         Ok(())
+    }
+
+    /// The colour scale (at the current time, or static when no time is set): labelled swatches in a
+    /// column beside the body, the title on top.
+    fn log_colour_scale(
+        &self,
+        rec: &RecordingStream,
+        scale: &ColourScale,
+    ) -> Result<(), rerun::RecordingStreamError> {
+        let [x, z] = self.scale_origin();
+        let y = self.side_y as f32;
+        let at = |i: usize| [x as f32, y, (z - SWATCH_STEP * i as f64) as f32];
+        let mut positions = vec![at(0)];
+        let mut colours = vec![Color::from_unmultiplied_rgba(0, 0, 0, 0)];
+        let mut radii = vec![0.001f32];
+        let mut labels = vec![scale.title.clone()];
+        for (i, (colour, label)) in scale.entries.iter().enumerate() {
+            positions.push(at(i + 1));
+            colours.push(*colour);
+            radii.push(SWATCH_RADIUS);
+            labels.push(label.clone());
+        }
+        let points = Points3D::new(positions)
+            .with_colors(colours)
+            .with_radii(radii)
+            .with_labels(labels)
+            .with_show_labels(true);
+        if rec.now().is_empty() {
+            rec.log_static("world/colour_scale", &points)
+        } else {
+            rec.log("world/colour_scale", &points)
+        }
     }
 
     /// x range (support frame) of a support's slab: the coupling points on it ± 0.15 m, at least 0.4 m.
@@ -712,24 +1214,60 @@ impl<'a> Scene<'a> {
 
     /// A point above the highest body frame at equilibrium, for labels.
     fn label_point(&self) -> [f32; 3] {
-        let u = vec![0.0; self.model().inputs.len()];
-        let p = self.sys.placement(&self.sys.equilibrium, &u);
-        let top = p
-            .bodies
-            .iter()
-            .map(|b| b.z)
-            .fold(f64::NEG_INFINITY, f64::max);
-        let x = p.bodies.first().map_or(0.0, |b| b.x);
-        [x as f32, 0.0, (top + 0.45) as f32]
+        let x = 0.5 * (self.bounds[0] + self.bounds[2]);
+        [x as f32, self.side_y as f32, (self.bounds[3] + 0.08) as f32]
     }
 
-    /// Body and support transforms, coupling lines and force arrows, sensor points, one row per instant.
+    /// The pitch of coupling `c`'s `b` frame (its z axis is the contact normal n).
+    fn end_pitch(&self, p: &Placement, c: usize) -> f64 {
+        match self.sys.couplings[c].end {
+            CouplingEnd2::Support { support, .. } => p.supports[support].pitch,
+            CouplingEnd2::Body { body, .. } => p.bodies[body].pitch,
+        }
+    }
+
+    /// The force (seat-frame x, z; N) coupling `c` with forces [normal, shear] exerts on the body:
+    /// −(f_n n + f_t t), n = b's z axis, t = b's x axis.
+    fn force_on_body(&self, p: &Placement, c: usize, [fnorm, fshear]: [f64; 2]) -> [f64; 2] {
+        let (s, co) = self.end_pitch(p, c).sin_cos();
+        [-(fnorm * s + fshear * co), -(fnorm * co - fshear * s)]
+    }
+
+    /// The spring of coupling `c`: a zig-zag from SPRING_LENGTH behind b's surface (fixed in b's frame) to
+    /// the body point a, in the plane y = side_y.
+    fn spring(&self, p: &Placement, c: usize) -> Vec<[f32; 3]> {
+        let (a, b) = p.couplings[c];
+        let (s, co) = self.end_pitch(p, c).sin_cos();
+        let start = [b[0] - SPRING_LENGTH * s, b[1] - SPRING_LENGTH * co];
+        let axis = [a[0] - start[0], a[1] - start[1]];
+        let len = axis[0].hypot(axis[1]).max(1e-9);
+        let side = [-axis[1] / len * SPRING_WIDTH, axis[0] / len * SPRING_WIDTH];
+        let y = self.side_y as f32;
+        let point = |t: f64, w: f64| {
+            [
+                (start[0] + t * axis[0] + w * side[0]) as f32,
+                y,
+                (start[1] + t * axis[1] + w * side[1]) as f32,
+            ]
+        };
+        let mut pts = vec![point(0.0, 0.0), point(0.15, 0.0)];
+        let teeth = 2 * SPRING_TEETH;
+        for i in 0..teeth {
+            let t = 0.15 + 0.7 * (i as f64 + 0.5) / teeth as f64;
+            pts.push(point(t, if i % 2 == 0 { 1.0 } else { -1.0 }));
+        }
+        pts.extend([point(0.85, 0.0), point(1.0, 0.0)]);
+        pts
+    }
+
+    /// Body and support transforms, springs, force arrows, tension labels and sensor points, one row per
+    /// instant.
     fn log_motion(
         &self,
         rec: &RecordingStream,
         index: &dyn Fn() -> Vec<TimeColumn>,
         placements: &[Placement],
-        forces: &[Vec<[f64; 2]>],
+        looks: &[Vec<Look>],
     ) -> Result<(), rerun::RecordingStreamError> {
         let model = self.model();
         let transforms = |poses: Vec<Pose2>| -> Result<Vec<SerializedComponentColumn>, _> {
@@ -752,70 +1290,58 @@ impl<'a> Scene<'a> {
             )?;
         }
 
-        // Coupling forces: colour by |normal| relative to the largest of the recording; arrows scaled so
-        // the largest force is ARROW_LENGTH long.
-        let max_normal = forces
-            .iter()
-            .flatten()
-            .map(|f| f[0].abs())
-            .fold(0.0, f64::max);
-        let max_force = forces
-            .iter()
-            .flatten()
-            .map(|f| f[0].hypot(f[1]))
-            .fold(0.0, f64::max);
-        let arrow_scale = if max_force > 0.0 {
-            ARROW_LENGTH / max_force
-        } else {
-            0.0
-        };
         let y = self.side_y as f32;
         for (c, coupling) in model.couplings.iter().enumerate() {
             let mut strips = Vec::with_capacity(placements.len());
             let mut colours = Vec::with_capacity(placements.len());
-            let mut origins = Vec::with_capacity(placements.len());
-            let mut vectors = Vec::with_capacity(placements.len());
-            for (p, f) in placements.iter().zip(forces) {
-                let (a, b) = p.couplings[c];
-                strips.push(vec![
-                    [a[0] as f32, y, a[1] as f32],
-                    [b[0] as f32, y, b[1] as f32],
-                ]);
-                let [fnorm, fshear] = f[c];
-                let lifted = coupling.unilateral && fnorm >= -1e-9 * max_normal.max(1.0);
-                colours.push(force_colour(fnorm.abs(), max_normal, lifted));
-                let theta = match self.sys.couplings[c].end {
-                    CouplingEnd2::Support { support, .. } => p.supports[support].pitch,
-                    CouplingEnd2::Body { body, .. } => p.bodies[body].pitch,
-                };
-                let (s, co) = theta.sin_cos();
-                // force on the body: −(f_n n + f_t t), n = b's z axis, t = b's x axis
-                let fx = -(fnorm * s + fshear * co);
-                let fz = -(fnorm * co - fshear * s);
-                origins.push([a[0] as f32, y, a[1] as f32]);
-                vectors.push([(fx * arrow_scale) as f32, 0.0, (fz * arrow_scale) as f32]);
+            let (mut origins, mut vectors, mut arrow_colours, mut arrows) =
+                (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+            let (mut tension_at, mut tensions) = (Vec::new(), Vec::new());
+            for (p, look) in placements.iter().zip(looks) {
+                let look = look[c];
+                strips.push(self.spring(p, c));
+                colours.push(look.colour);
+                let a = p.couplings[c].0;
+                let at = [a[0] as f32, y, a[1] as f32];
+                arrows.push(usize::from(look.arrow.is_some()));
+                if let Some(v) = look.arrow {
+                    origins.push(at);
+                    vectors.push([v[0] as f32, 0.0, v[1] as f32]);
+                    arrow_colours.push(look.arrow_colour);
+                }
+                tensions.push(usize::from(look.tension));
+                if look.tension {
+                    tension_at.push(at);
+                }
             }
+            let path = entity(&["world", "couplings", &coupling.name]);
             let columns: Vec<_> = LineStrips3D::update_fields()
                 .with_strips(strips)
-                .with_colors(colours.clone())
-                .columns_of_unit_batches()?
-                .collect();
-            rec.send_columns(
-                entity(&["world", "couplings", &coupling.name]),
-                index(),
-                columns,
-            )?;
-            let columns: Vec<_> = Arrows3D::update_fields()
-                .with_origins(origins)
-                .with_vectors(vectors)
                 .with_colors(colours)
                 .columns_of_unit_batches()?
                 .collect();
-            rec.send_columns(
-                entity(&["world", "couplings", &coupling.name, "force"]),
-                index(),
-                columns,
-            )?;
+            rec.send_columns(path.clone(), index(), columns)?;
+            let columns: Vec<_> = Arrows3D::update_fields()
+                .with_origins(origins)
+                .with_vectors(vectors)
+                .with_colors(arrow_colours)
+                .columns(arrows)?
+                .collect();
+            rec.send_columns(path.join(&EntityPath::from_single_string("force")), index(), columns)?;
+            if !tension_at.is_empty() {
+                let n = tension_at.len();
+                let label = format!("{}: {TENSION_LABEL}", coupling.name);
+                let columns: Vec<_> = Points3D::update_fields()
+                    .with_positions(tension_at)
+                    .with_labels(std::iter::repeat_n(label, n))
+                    .columns(tensions)?
+                    .collect();
+                rec.send_columns(
+                    path.join(&EntityPath::from_single_string("tension")),
+                    index(),
+                    columns,
+                )?;
+            }
         }
 
         let sensors = &model.sensors;
@@ -838,13 +1364,30 @@ impl<'a> Scene<'a> {
         Ok(())
     }
 
-    fn legend(&self) -> String {
+    fn legend(&self, modes: bool) -> String {
+        let colours = if modes {
+            format!(
+                "Arrows (yellow): the change of each coupling's force on the body in the linear mode \
+                 (stiffness and damping about the static equilibrium, contacts kept closed), the largest \
+                 of each mode {ARROW_LENGTH} m long. Spring colour: that change of the normal force, red \
+                 where the contact presses harder, blue where it unloads (scale per mode, drawn beside the \
+                 body). A one-sided contact whose static preload plus the change would pull is grey and \
+                 labelled \"{TENSION_LABEL}\", with no arrow: the linear mode keeps it closed, the \
+                 nonlinear body would lift off."
+            )
+        } else {
+            format!(
+                "Arrows: the forces of the couplings on the body (the largest of the recording \
+                 {ARROW_LENGTH} m long). Colour of springs and arrows: |normal force| from blue (0) to red \
+                 (the largest of the recording), grey: a one-sided contact lifted off; the scale is drawn \
+                 beside the body."
+            )
+        };
         format!(
-            "**Drawing.** Bodies are the URDF visuals; supports are thin slabs under their surfaces. \
-             Couplings (lines a→b) and their forces on the body (arrows; the largest force of the \
-             recording is {ARROW_LENGTH} m long) are drawn beside the body in the plane y = {:.2} m, \
-             as are the sensors (green). Colour: |normal force| from blue (0) to red (the largest of the \
-             recording); grey: a unilateral contact lifted off.\n",
+            "**Drawing.** Seen from the body's right (−y). Bodies are the URDF visuals; supports are thin \
+             translucent slabs under their surfaces. Each coupling is a spring from {SPRING_LENGTH} m behind \
+             its support surface to its body point, drawn with the sensors (green) in the plane \
+             y = {:.2} m beside the body (x and z exact). {colours}\n",
             self.side_y
         )
     }
@@ -877,18 +1420,28 @@ fn pitch(theta: f64) -> RotationAxisAngle {
     RotationAxisAngle::new([0.0f32, 1.0, 0.0], Angle::from_radians(theta as f32))
 }
 
-/// Blue (no force) to red (`max`); grey when lifted off.
-fn force_colour(magnitude: f64, max: f64, lifted: bool) -> Color {
-    if lifted {
-        return Color::from_rgb(150, 150, 150);
-    }
-    let t = if max > 0.0 {
-        (magnitude / max).clamp(0.0, 1.0)
+const BLUE: [f64; 3] = [40.0, 90.0, 230.0];
+const RED: [f64; 3] = [230.0, 40.0, 40.0];
+const PALE: [f64; 3] = [225.0, 225.0, 225.0];
+
+fn mix(a: [f64; 3], b: [f64; 3], t: f64) -> Color {
+    let m = |i: usize| (a[i] + (b[i] - a[i]) * t.clamp(0.0, 1.0)).round() as u8;
+    Color::from_rgb(m(0), m(1), m(2))
+}
+
+/// Blue (no force) to red (`max`).
+fn magnitude_colour(magnitude: f64, max: f64) -> Color {
+    mix(BLUE, RED, if max > 0.0 { magnitude / max } else { 0.0 })
+}
+
+/// A change of normal force: red (−`max`, presses harder) through pale (0) to blue (+`max`, unloads).
+fn change_colour(change: f64, max: f64) -> Color {
+    let t = if max > 0.0 { change / max } else { 0.0 };
+    if t < 0.0 {
+        mix(PALE, RED, -t)
     } else {
-        0.0
-    };
-    let mix = |a: f64, b: f64| (a + (b - a) * t).round() as u8;
-    Color::from_rgb(mix(40.0, 230.0), mix(90.0, 40.0), mix(230.0, 40.0))
+        mix(PALE, BLUE, t)
+    }
 }
 
 #[cfg(test)]
@@ -896,17 +1449,14 @@ mod tests {
     use super::*;
 
     #[test]
-    fn colours_run_from_blue_to_red_and_grey_when_lifted() {
-        assert_eq!(force_colour(0.0, 10.0, false), Color::from_rgb(40, 90, 230));
-        assert_eq!(
-            force_colour(10.0, 10.0, false),
-            Color::from_rgb(230, 40, 40)
-        );
-        assert_eq!(
-            force_colour(5.0, 10.0, true),
-            Color::from_rgb(150, 150, 150)
-        );
-        assert_eq!(force_colour(5.0, 0.0, false), Color::from_rgb(40, 90, 230));
+    fn colours_run_from_blue_to_red_and_changes_diverge_from_pale() {
+        assert_eq!(magnitude_colour(0.0, 10.0), Color::from_rgb(40, 90, 230));
+        assert_eq!(magnitude_colour(10.0, 10.0), Color::from_rgb(230, 40, 40));
+        assert_eq!(magnitude_colour(5.0, 0.0), Color::from_rgb(40, 90, 230));
+        assert_eq!(change_colour(-2.0, 2.0), Color::from_rgb(230, 40, 40));
+        assert_eq!(change_colour(2.0, 2.0), Color::from_rgb(40, 90, 230));
+        assert_eq!(change_colour(0.0, 2.0), Color::from_rgb(225, 225, 225));
+        assert_eq!(change_colour(1.0, 0.0), Color::from_rgb(225, 225, 225));
     }
 
     #[test]

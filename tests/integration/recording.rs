@@ -12,7 +12,9 @@ use seatdyn::analysis::trajectory::{Sample, Trajectory};
 use seatdyn::analysis::{linearise, modes};
 use seatdyn::mechanics::System;
 use seatdyn::model::Model;
-use seatdyn::output::recording::{record_modes, record_trajectory, RecordingError};
+use seatdyn::output::recording::{
+    record_modes, record_trajectory, resolve_path, RecordingError, TENSION_LABEL,
+};
 
 fn example_system() -> System {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("postures/example-upright.yaml");
@@ -28,12 +30,21 @@ struct EntityData {
     components: BTreeSet<String>,
     /// Rows logged statically.
     static_rows: usize,
+    /// Per component: the number of instances at each time point (`frame` where there is one, else
+    /// `sim_time`).
+    instances: BTreeMap<String, BTreeMap<i64, usize>>,
+    /// Every label, text and state logged.
+    labels: Vec<String>,
 }
 
 #[derive(Debug, Default)]
 struct ReadBack {
     entities: BTreeMap<String, EntityData>,
     blueprint_chunks: usize,
+    /// Entity paths of the blueprint store.
+    blueprint_paths: BTreeSet<String>,
+    /// Every timeline of the recording store.
+    timelines: BTreeSet<String>,
     recording_names: usize,
 }
 
@@ -69,8 +80,11 @@ fn read_back(path: &Path) -> ReadBack {
                 let chunk = Chunk::from_arrow_msg(&arrow).expect("a valid chunk");
                 if store.is_blueprint() {
                     out.blueprint_chunks += 1;
+                    out.blueprint_paths.insert(chunk.entity_path().to_string());
                     continue;
                 }
+                out.timelines
+                    .extend(chunk.timelines().keys().map(|t| t.to_string()));
                 let e = out
                     .entities
                     .entry(chunk.entity_path().to_string())
@@ -79,6 +93,29 @@ fn read_back(path: &Path) -> ReadBack {
                     .extend(chunk.components_identifiers().map(|c| c.to_string()));
                 if chunk.is_static() {
                     e.static_rows += chunk.num_rows();
+                }
+                let rows: Vec<i64> = chunk
+                    .timelines()
+                    .iter()
+                    .find(|(name, _)| name.as_str() == "frame")
+                    .or_else(|| chunk.timelines().iter().next())
+                    .map(|(_, col)| col.times_raw().to_vec())
+                    .unwrap_or_default();
+                for component in chunk.components_identifiers() {
+                    let spans: Vec<usize> =
+                        chunk.iter_component_offsets(component).map(|s| s.len).collect();
+                    if spans.len() == rows.len() {
+                        let per_time = e.instances.entry(component.to_string()).or_default();
+                        for (t, n) in rows.iter().zip(spans) {
+                            *per_time.entry(*t).or_default() += n;
+                        }
+                    }
+                    let name = component.to_string();
+                    if name.ends_with(":labels") || name.ends_with(":text") || name.ends_with(":state") {
+                        for batch in chunk.iter_slices::<String>(component) {
+                            e.labels.extend(batch.iter().map(|l| l.to_string()));
+                        }
+                    }
                 }
                 for (name, col) in chunk.timelines() {
                     e.times
@@ -240,6 +277,17 @@ fn trajectory_recording_reads_back_with_its_entities_and_time_points() {
         .contains("LineStrips3D:colors"));
     assert!(rb.entity("/info").static_rows > 0);
     assert!(rb.entity("/world").static_rows > 0, "view coordinates");
+    assert!(!rb.timelines.contains("log_time"), "{:?}", rb.timelines);
+    // The lifted-off contact of the last sample has no arrow; the others have one.
+    let arrows = &rb.entity("/world/couplings/ischial/force").instances["Arrows3D:vectors"];
+    assert_eq!(arrows.values().next(), Some(&1));
+    assert_eq!(arrows.values().last(), Some(&0));
+    // The colour scale is drawn in the 3-D view, in newtons.
+    let scale = rb.entity("/world/colour_scale");
+    assert!(scale.static_rows > 0);
+    assert!(scale.labels.iter().any(|l| l.ends_with(" N")), "{:?}", scale.labels);
+    assert!(scale.labels.iter().any(|l| l == "lifted off"));
+    assert_blueprint_properties(&rb);
     // Nothing else moves on sim_time.
     let on_sim_time: BTreeSet<&String> = rb
         .entities
@@ -278,7 +326,14 @@ fn modes_recording_animates_every_mode() {
     let starts: Vec<i64> = (0..ms.len()).map(|k| (k * cycles * fpc) as i64).collect();
     assert_eq!(rb.time_points("/modes/current", "frame"), starts);
     assert_eq!(rb.time_points("/world/mode_label", "frame"), starts);
+    assert_eq!(rb.time_points("/modes/timeline", "frame"), starts, "one segment per mode");
+    assert_eq!(rb.time_points("/world/colour_scale", "frame"), starts, "a scale per mode");
+    let segments = &rb.entity("/modes/timeline").labels;
+    assert_eq!(segments.len(), ms.len());
+    assert!(segments[0].starts_with("mode 1 of "), "{segments:?}");
     assert!(rb.entity("/info").static_rows > 0);
+    assert!(!rb.timelines.contains("log_time"), "{:?}", rb.timelines);
+    assert_blueprint_properties(&rb);
     // sim_time: every mode lasts `cycles` periods of its own frequency.
     let t = rb.time_points("/world/body/pelvis", "sim_time");
     let span_of_first = t[starts[1] as usize] - t[0];
@@ -310,4 +365,115 @@ fn a_failed_recording_leaves_the_destination_untouched() {
     let err = record_trajectory(&sys, &good, &missing, "nowhere").unwrap_err();
     assert!(err.to_string().contains("no-such-dir"), "{err}");
     assert_eq!(files_in(dir.path()), vec![path]);
+}
+
+/// The blueprint carries the side camera, the plot legends and the value axes.
+fn assert_blueprint_properties(rb: &ReadBack) {
+    for property in ["EyeControls3D", "PlotLegend", "ScalarAxis"] {
+        assert!(
+            rb.blueprint_paths
+                .iter()
+                .any(|p| p.starts_with("/view/") && p.ends_with(&format!("/{property}"))),
+            "no {property} in the blueprint: {:?}",
+            rb.blueprint_paths
+        );
+    }
+}
+
+#[test]
+fn identically_zero_series_are_left_out_and_named() {
+    let sys = example_system();
+    let model = &sys.model;
+    let x = (0..model.inputs.len())
+        .find(|&i| model.input_name(i) == "seat:x")
+        .expect("the example has a seat:x input");
+    let mut traj = hand_made_trajectory(&sys, 5, 0.01);
+    for s in &mut traj.samples {
+        s.udd[x] = 0.0;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("run.rrd");
+    record_trajectory(&sys, &traj, &path, "zero x").unwrap();
+    let rb = read_back(&path);
+    assert!(!rb.entities.contains_key("/plots/inputs/u_seat_x"));
+    assert_eq!(rb.time_points("/plots/inputs/u_seat_z", "sim_time").len(), 5);
+    let info = rb.entity("/info").labels.join("\n");
+    assert!(info.contains("Not plotted (identically zero over the recording): `u_seat_x`"), "{info}");
+}
+
+#[test]
+fn a_one_sided_contact_in_tension_in_a_mode_is_labelled_and_has_no_arrow() {
+    let sys = example_system();
+    let ms = modes(&linearise(&sys)).unwrap();
+    let (cycles, fpc) = (1, 8);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("modes.rrd");
+    // A large amplitude, so that the linear modes unload some contact past its preload.
+    record_modes(&sys, &ms, &path, cycles, fpc, 0.5).unwrap();
+    let rb = read_back(&path);
+    let mut labelled = 0;
+    for c in sys.model.couplings.iter().filter(|c| c.unilateral) {
+        let tension = format!("/world/couplings/{}/tension", c.name);
+        let Some(e) = rb.entities.get(&tension) else {
+            continue;
+        };
+        let Some(labels) = e.instances.get("Points3D:labels") else {
+            continue;
+        };
+        let arrows = &rb
+            .entity(&format!("/world/couplings/{}/force", c.name))
+            .instances["Arrows3D:vectors"];
+        for (frame, n) in labels {
+            assert!(*n <= 1);
+            // a label exactly where there is no arrow
+            assert_eq!(arrows[frame], 1 - n, "{} frame {frame}", c.name);
+            labelled += n;
+        }
+        assert!(e.labels.iter().all(|l| l == &format!("{}: {TENSION_LABEL}", c.name)));
+    }
+    assert!(labelled > 0, "some contact is in tension at amplitude 0.5");
+    // At the default amplitude the contacts stay compressed and every frame has its arrows.
+    let quiet = dir.path().join("quiet.rrd");
+    record_modes(&sys, &ms, &quiet, cycles, fpc, 0.001).unwrap();
+    let rb = read_back(&quiet);
+    for c in &sys.model.couplings {
+        let arrows = &rb
+            .entity(&format!("/world/couplings/{}/force", c.name))
+            .instances["Arrows3D:vectors"];
+        assert!(arrows.values().all(|n| *n == 1), "{}", c.name);
+    }
+}
+
+#[test]
+fn a_bare_recording_name_goes_into_recordings_and_a_path_is_written_where_it_says() {
+    let base = tempfile::tempdir().unwrap();
+    // A bare name: under recordings/, created when missing.
+    let p = resolve_path(Path::new("run.rrd"), base.path()).unwrap();
+    assert_eq!(p, base.path().join("recordings/run.rrd"));
+    assert!(base.path().join("recordings").is_dir());
+    assert_eq!(
+        resolve_path(Path::new("run.rrd"), base.path()).unwrap(),
+        p,
+        "and again when it exists"
+    );
+    // A path with a directory part: exactly there.
+    std::fs::create_dir(base.path().join("out")).unwrap();
+    let p = resolve_path(Path::new("out/run.rrd"), base.path()).unwrap();
+    assert_eq!(p, base.path().join("out/run.rrd"));
+    let abs = base.path().join("run.rrd");
+    assert_eq!(resolve_path(&abs, Path::new("")).unwrap(), abs);
+    assert!(!base.path().join("out/recordings").exists());
+    // A missing directory is an error that names the file once and creates nothing.
+    let err = resolve_path(Path::new("nowhere/run.rrd"), base.path()).unwrap_err();
+    let msg = err.to_string();
+    assert!(matches!(err, RecordingError::Io { .. }), "{msg}");
+    assert_eq!(msg.matches("run.rrd").count(), 1, "{msg}");
+    assert_eq!(msg.matches("cannot write").count(), 1, "{msg}");
+    assert!(!base.path().join("nowhere").exists());
+    // The recording is written to the resolved path.
+    let sys = example_system();
+    let traj = hand_made_trajectory(&sys, 3, 0.01);
+    let p = resolve_path(Path::new("bare.rrd"), base.path()).unwrap();
+    record_trajectory(&sys, &traj, &p, "bare").unwrap();
+    assert!(base.path().join("recordings/bare.rrd").is_file());
 }
