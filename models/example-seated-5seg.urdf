@@ -52,6 +52,8 @@
     </inertial>
     <visual><origin xyz="0 0 0.1818"/><geometry><sphere radius="0.10"/></geometry>
       <material name="skin"><color rgba="0.85 0.65 0.55 1"/></material></visual>
+    <visual><origin xyz="0 0 0.0559"/><geometry><cylinder radius="0.050" length="0.1118"/></geometry>
+      <material name="skin"><color rgba="0.80 0.60 0.50 1"/></material></visual>
   </link>
 
   <!-- C7/T1 pitch -->

@@ -20,6 +20,9 @@ NECK_TO_GONION = 0.10   # ASSUMED m: mid-gonion above suprasternale in upright s
 HEEL_TO_ANKLE = 0.25    # ASSUMED fraction of foot length from the heel to below the lateral malleolus
 ANKLE_HEIGHT = 0.08     # ASSUMED m: lateral malleolus above the sole
 THIGH_HALF_DEPTH = 0.07 # ASSUMED m: thigh axis above the seat-contact surface
+HEAD_RADIUS = 0.10      # drawing only: the head sphere's radius (m)
+NECK_RADIUS = 0.05      # drawing only: the neck cylinder's radius (m)
+NECK_OVERLAP = 0.03     # drawing only: how far the neck cylinder reaches into the head sphere (m)
 
 
 def seg(name):
@@ -56,6 +59,14 @@ def link(name, mass, com, iyy, note, visual):
 def box(x, z, sx, sy, sz, rgba):
     return f"""    <visual><origin xyz="{x:.4f} 0 {z:.4f}"/><geometry><box size="{sx:.3f} {sy:.3f} {sz:.3f}"/></geometry>
       <material name="skin"><color rgba="{rgba}"/></material></visual>"""
+
+
+def neck_visual(head_bottom):
+    """The neck, drawn only: a cylinder from the neck joint (top of the torso) into the head sphere. A visual
+    has no mass; the head link's inertia (head + neck, de Leva) is unchanged."""
+    length = head_bottom + NECK_OVERLAP
+    return f"""    <visual><origin xyz="0 0 {length / 2:.4f}"/><geometry><cylinder radius="{NECK_RADIUS:.3f}" length="{length:.4f}"/></geometry>
+      <material name="skin"><color rgba="0.80 0.60 0.50 1"/></material></visual>"""
 
 
 def joint(name, kind, parent, child, xyz, pitch=0.0, note=""):
@@ -105,8 +116,9 @@ def main():
     head_com = NECK_TO_GONION + (hn_l - hn_c)
     out.append(link("head", hn_m, (0.0, head_com), hn_i,
                     f"head + neck: {hn_m:.3f} kg; COM {hn_l - hn_c:.4f} m above mid-gonion, mid-gonion {NECK_TO_GONION} m above the neck joint (ASSUMED)",
-                    f"""    <visual><origin xyz="0 0 {head_com:.4f}"/><geometry><sphere radius="0.10"/></geometry>
-      <material name="skin"><color rgba="0.85 0.65 0.55 1"/></material></visual>"""))
+                    f"""    <visual><origin xyz="0 0 {head_com:.4f}"/><geometry><sphere radius="{HEAD_RADIUS:.2f}"/></geometry>
+      <material name="skin"><color rgba="0.85 0.65 0.55 1"/></material></visual>
+{neck_visual(head_com - HEAD_RADIUS)}"""))
     out.append(joint("neck", "revolute", "torso", "head", (0.0, mt_l + ut_l), note="C7/T1 pitch"))
     # Thighs (both) along their frame's x axis from the hip joint centre.
     out.append(link("thighs", 2 * th_m, (th_c, 0.0), 2 * th_i,
