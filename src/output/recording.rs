@@ -39,10 +39,10 @@ use std::fmt::Write as _;
 use std::fs::{self, File};
 use std::path::{Path, PathBuf};
 
-use rerun::blueprint::components::{Corner2D, Eye3DKind};
+use rerun::blueprint::components::{Corner2D, Eye3DKind, PanelState};
 use rerun::blueprint::{
-    Blueprint, ContainerLike, Horizontal, Spatial3DView, StateTimelineView, Tabs,
-    TextDocumentView, TimePanel, TimeSeriesView, Vertical,
+    Blueprint, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel, Spatial3DView,
+    StateTimelineView, Tabs, TextDocumentView, TimePanel, TimeSeriesView, Vertical,
 };
 use rerun::external::re_log_types::BlueprintActivationCommand;
 use rerun::external::re_sdk_types::blueprint::archetypes::{EyeControls3D, PlotLegend, ScalarAxis};
@@ -85,12 +85,14 @@ const SENSOR_RADIUS: f32 = 0.012;
 /// Drawn length of a coupling's spring: from this far behind its `b` surface to the body point (m).
 const SPRING_LENGTH: f64 = 0.09;
 /// Half the width of the spring's zig-zag (m).
-const SPRING_WIDTH: f64 = 0.018;
+const SPRING_WIDTH: f64 = 0.022;
 /// Zig-zag teeth per spring.
-const SPRING_TEETH: usize = 6;
+const SPRING_TEETH: usize = 4;
 /// Radius of the colour-scale swatches (m) and their spacing (m).
 const SWATCH_RADIUS: f32 = 0.02;
 const SWATCH_STEP: f64 = 0.09;
+/// Height of one legend row of a time-series view (points, rerun 0.36 default font).
+const LEGEND_ROW: f64 = 22.0;
 /// Colour of a one-sided contact lifted off (trajectories) or in tension (modes).
 const GREY: [u8; 3] = [150, 150, 150];
 /// Colour of the arrows of a modes recording (the mode's force change on the body).
@@ -308,14 +310,14 @@ pub fn record_trajectory(
             .with_row_shares([5.0, 1.0])
             .into(),
             Vertical::new([
-                Tabs::new(first.iter().map(|p| p.view(&mut props))).into(),
-                Tabs::new(second.iter().map(|p| p.view(&mut props))).into(),
+                Tabs::new(first.iter().map(|p| p.view(&mut props, 420.0))).into(),
+                Tabs::new(second.iter().map(|p| p.view(&mut props, 420.0))).into(),
             ])
             .into(),
         ])
         .with_column_shares([3.0, 2.0]),
-    )
-    .with_time_panel(TimePanel::new().with_timeline(SIM_TIME));
+    );
+    let blueprint = with_panels(blueprint, SIM_TIME);
 
     let app = (SIMULATION_APP_ID, name);
     write_atomically(path, app, &blueprint, &props, |rec| {
@@ -469,6 +471,7 @@ pub fn record_modes(
         let values = std::mem::take(&mut deviations[j]);
         plots.add(title, &["plots", "coordinates", &col], &col, unit, values);
     }
+    plots.plots.sort_by_key(|p| std::cmp::Reverse(p.series.len()));
 
     let mut props = ViewProperties::default();
     let shape_view = props.view(
@@ -489,15 +492,15 @@ pub fn record_modes(
                 StateTimelineView::new("modes (one segment per mode)")
                     .with_origin("/modes/timeline")
                     .into(),
-                Tabs::new(plots.plots.iter().map(|p| p.view(&mut props))).into(),
+                Tabs::new(plots.plots.iter().map(|p| p.view(&mut props, 360.0))).into(),
                 TextDocumentView::new("modes").with_origin("/info").into(),
             ])
             .with_row_shares([1.0, 3.0, 3.0])
             .into(),
         ])
         .with_column_shares([3.0, 2.0]),
-    )
-    .with_time_panel(TimePanel::new().with_timeline(FRAME));
+    );
+    let blueprint = with_panels(blueprint, FRAME);
 
     let name = format!("{} modes", model.name);
     write_atomically(path, (MODES_APP_ID, &name), &blueprint, &props, |rec| {
@@ -539,7 +542,8 @@ pub fn record_modes(
                     .with_radii([0.001f32])
                     .with_show_labels(true),
             )?;
-            rec.log("modes/timeline", &StateChange::single(text))?;
+            let segment = format!("{}: {:.2} Hz", k + 1, animation_frequency(mode));
+            rec.log("modes/timeline", &StateChange::single(segment))?;
             scene.log_colour_scale(rec, &scales[k])?;
         }
         rec.reset_time();
@@ -742,8 +746,9 @@ impl Plots {
 
 impl Plot {
     /// A time-series view of this plot's entities, its legend in the top left corner above the data: the
-    /// value axis is given head room for the legend's rows.
-    fn view(&self, props: &mut ViewProperties) -> ContainerLike {
+    /// value axis is given head room for the legend's rows (LEGEND_ROW points each) in a plot about
+    /// `height` points high (what the blueprint gives it in a 1600×1000 window).
+    fn view(&self, props: &mut ViewProperties, height: f64) -> ContainerLike {
         let (lo, hi) = self
             .series
             .iter()
@@ -752,7 +757,7 @@ impl Plot {
                 (lo.min(*v), hi.max(*v))
             });
         let span = if hi > lo { hi - lo } else { lo.abs().max(1.0) };
-        let room = (0.09 * self.series.len() as f64 + 0.06).min(0.7);
+        let room = ((LEGEND_ROW * self.series.len() as f64 + 16.0) / height).min(0.7);
         let bottom = lo - 0.04 * span;
         let top = bottom + (hi + 0.02 * span - bottom) / (1.0 - room);
         let view = TimeSeriesView::new(self.title.clone())
@@ -768,6 +773,18 @@ impl Plot {
             ],
         )
     }
+}
+
+/// The time panel on `timeline` and collapsed, like the side panels, to leave the room to the views.
+fn with_panels(blueprint: Blueprint, timeline: &str) -> Blueprint {
+    blueprint
+        .with_time_panel(
+            TimePanel::new()
+                .with_timeline(timeline)
+                .with_state(PanelState::Collapsed),
+        )
+        .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
+        .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
 }
 
 /// View properties the Rust blueprint API of rerun 0.36.3 has no setter for (the 3-D eye, plot legends,
@@ -1032,7 +1049,7 @@ impl<'a> Scene<'a> {
 
     /// Where the colour scale is drawn: a column in front of the body (+x), from its top down.
     fn scale_origin(&self) -> [f64; 2] {
-        [self.bounds[2] + 0.15, self.bounds[3]]
+        [self.bounds[2] + 0.25, self.bounds[3]]
     }
 
     /// An orbit eye on the −y side looking at the sagittal plane (+y into the screen, z up), far enough
@@ -1041,7 +1058,7 @@ impl<'a> Scene<'a> {
         let [x0, z0, x1, z1] = self.bounds;
         let x1 = x1 + 0.5; // the colour scale and its labels
         let (cx, cz) = (0.5 * (x0 + x1), 0.5 * (z0 + z1));
-        let distance = 1.25 * (x1 - x0).max(z1 - z0) + 0.3;
+        let distance = 1.05 * (x1 - x0).max(z1 - z0) + 0.2;
         EyeControls3D::new()
             .with_kind(Eye3DKind::Orbital)
             .with_position([cx as f32, (self.side_y - distance) as f32, cz as f32])
@@ -1164,7 +1181,7 @@ impl<'a> Scene<'a> {
         let y = self.side_y as f32;
         let at = |i: usize| [x as f32, y, (z - SWATCH_STEP * i as f64) as f32];
         let mut positions = vec![at(0)];
-        let mut colours = vec![Color::from_unmultiplied_rgba(0, 0, 0, 0)];
+        let mut colours = vec![Color::from_rgb(235, 235, 235)];
         let mut radii = vec![0.001f32];
         let mut labels = vec![scale.title.clone()];
         for (i, (colour, label)) in scale.entries.iter().enumerate() {

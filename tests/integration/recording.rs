@@ -330,7 +330,7 @@ fn modes_recording_animates_every_mode() {
     assert_eq!(rb.time_points("/world/colour_scale", "frame"), starts, "a scale per mode");
     let segments = &rb.entity("/modes/timeline").labels;
     assert_eq!(segments.len(), ms.len());
-    assert!(segments[0].starts_with("mode 1 of "), "{segments:?}");
+    assert!(segments[0].starts_with("1: "), "{segments:?}");
     assert!(rb.entity("/info").static_rows > 0);
     assert!(!rb.timelines.contains("log_time"), "{:?}", rb.timelines);
     assert_blueprint_properties(&rb);
