@@ -105,8 +105,8 @@ fn rgb([r, g, b]: [u8; 3]) -> Color {
 /// Why a recording could not be written.
 #[derive(Debug, thiserror::Error)]
 pub enum RecordingError {
-    /// A file-system operation failed.
-    #[error("cannot write the recording {}: {source}", path.display())]
+    /// A file-system operation failed (the cause is the error's `source`, not repeated in its message).
+    #[error("cannot write the recording {}", path.display())]
     Io {
         /// The file concerned.
         path: PathBuf,

@@ -465,8 +465,9 @@ fn a_bare_recording_name_goes_into_recordings_and_a_path_is_written_where_it_say
     assert!(!base.path().join("out/recordings").exists());
     // A missing directory is an error that names the file once and creates nothing.
     let err = resolve_path(Path::new("nowhere/run.rrd"), base.path()).unwrap_err();
-    let msg = err.to_string();
-    assert!(matches!(err, RecordingError::Io { .. }), "{msg}");
+    assert!(matches!(err, RecordingError::Io { .. }), "{err}");
+    let msg = format!("{:#}", anyhow::Error::from(err)); // as the CLI prints it, with its cause
+    assert_eq!(msg.matches("no directory").count(), 1, "{msg}");
     assert_eq!(msg.matches("run.rrd").count(), 1, "{msg}");
     assert_eq!(msg.matches("cannot write").count(), 1, "{msg}");
     assert!(!base.path().join("nowhere").exists());
