@@ -13,8 +13,8 @@
 //! world/supports/<support>/surface      a thin translucent box under the surface (its z axis is the normal), static
 //! world/couplings/<coupling>            LineStrips3D: a spring (zig-zag) from behind b's surface to the body point a,
 //!                                       coloured by force (trajectories) or by the mode's force change (modes)
-//! world/couplings/<coupling>/force      Arrows3D from a: the force on the body (trajectories) or the mode's change
-//!                                       of it (modes, scaled per mode); no arrow while lifted off / in tension
+//! world/couplings/<coupling>/force      Arrows3D from a: the force on the body (modes: the linear force, preload +
+//!                                       the mode's change, scaled per mode); no arrow while lifted off / in tension
 //! world/couplings/<coupling>/tension    Points3D, modes only: a label while the linear mode puts a one-sided
 //!                                       contact in tension ("in tension (lift-off in the nonlinear body)")
 //! world/colour_scale                    Points3D: labelled colour swatches (the colour scale, N) beside the body
@@ -352,11 +352,11 @@ pub fn record_trajectory(
 /// On `sim_time` the modes follow one another in physical time; on `frame` every mode gets the same number
 /// of frames.
 ///
-/// The couplings show what the linear mode means: the change of each coupling's force, linearised about
-/// the static equilibrium (stiffness and damping, contacts kept closed), is drawn as an arrow on the body
-/// (the largest of each mode ARROW_LENGTH long) and colours the spring (blue unloads, red presses harder).
-/// A one-sided contact whose static preload plus that change would pull is labelled
-/// [`TENSION_LABEL`] and drawn grey, with no arrow.
+/// The couplings show what the linear mode means: each coupling's force is its static preload plus the
+/// change linearised about the equilibrium (stiffness and damping, contacts kept closed). The change of the
+/// normal force colours the spring (red presses harder, blue unloads, on a scale per mode); the force on
+/// the body is an arrow (the largest of each mode ARROW_LENGTH long). A one-sided contact whose linear force
+/// would pull is not drawn pulling: it is grey, has no arrow and is labelled [`TENSION_LABEL`].
 pub fn record_modes(
     sys: &System,
     modes: &[Mode],
@@ -425,7 +425,8 @@ pub fn record_modes(
             changes.push(linear_coupling_forces(sys, &d, &dd, 1e-3));
             placements.push(sys.placement(&q, &u));
         }
-        // Per mode: colours up to the largest |Δ normal force|, arrows up to the largest Δ force.
+        // Per mode: colours by the change of normal force up to the largest |Δ normal force| of the mode;
+        // arrows for the linear force on the body (preload + change), the largest of the mode ARROW_LENGTH.
         let raw: Vec<Vec<(bool, [f64; 2], f64)>> = changes
             .iter()
             .zip(&placements[first..])
@@ -433,8 +434,9 @@ pub fn record_modes(
                 df.iter()
                     .enumerate()
                     .map(|(c, &d)| {
-                        let tension = model.couplings[c].unilateral && preload[c][0] + d[0] > 0.0;
-                        (tension, scene.force_on_body(p, c, d), d[0])
+                        let total = [preload[c][0] + d[0], preload[c][1] + d[1]];
+                        let tension = model.couplings[c].unilateral && total[0] > 0.0;
+                        (tension, scene.force_on_body(p, c, total), d[0])
                     })
                     .collect()
             })
@@ -676,7 +678,7 @@ fn change_scale(max: f64, max_arrow: f64) -> ColourScale {
         (rgb(GREY), TENSION_LABEL.to_string()),
     ];
     ColourScale {
-        title: format!("Δ normal force in this mode (arrow {ARROW_LENGTH} m = {max_arrow:.1} N)"),
+        title: format!("spring: Δ normal force in this mode (arrow {ARROW_LENGTH} m = {max_arrow:.0} N)"),
         entries,
     }
 }
@@ -1384,11 +1386,11 @@ impl<'a> Scene<'a> {
     fn legend(&self, modes: bool) -> String {
         let colours = if modes {
             format!(
-                "Arrows (yellow): the change of each coupling's force on the body in the linear mode \
-                 (stiffness and damping about the static equilibrium, contacts kept closed), the largest \
-                 of each mode {ARROW_LENGTH} m long. Spring colour: that change of the normal force, red \
-                 where the contact presses harder, blue where it unloads (scale per mode, drawn beside the \
-                 body). A one-sided contact whose static preload plus the change would pull is grey and \
+                "Couplings in the linear mode: static preload plus the change linearised about the \
+                 equilibrium (stiffness and damping, contacts kept closed). Arrows (yellow): that force on \
+                 the body, the largest of each mode {ARROW_LENGTH} m long. Spring colour: the change of the \
+                 normal force, red where the contact presses harder, blue where it unloads (scale per mode, \
+                 drawn beside the body). A one-sided contact whose linear force would pull is grey and \
                  labelled \"{TENSION_LABEL}\", with no arrow: the linear mode keeps it closed, the \
                  nonlinear body would lift off."
             )
