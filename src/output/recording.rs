@@ -19,7 +19,9 @@
 //!                                       contact in tension ("in tension (lift-off in the nonlinear body)")
 //! world/colour_scale                    Points3D: labelled colour swatches (the colour scale, N) beside the body
 //! world/sensors                         Points3D, labelled with the sensor names
+//! world/mode_label                      Points3D, modes only: "mode k of N: f Hz, ζ" above the head
 //! info                                  TextDocument (markdown), static
+//! modes/current                         TextDocument, modes only: the current mode
 //! plots/inputs/u_<channel>_<dir>        Scalars: input acceleration (m/s², rad/s²)
 //! plots/sensors/a_<sensor>_<x|z|pitch>  Scalars: sensor acceleration
 //! plots/supports/F_<support>_<x|z>      Scalars: force the support exerts on the body (N)
@@ -215,8 +217,8 @@ pub fn record_trajectory(
                 .iter()
                 .enumerate()
                 .map(|(c, &[fnorm, fshear])| {
-                    let lifted = model.couplings[c].unilateral
-                        && fnorm >= -1e-9 * max_normal.max(1.0);
+                    let lifted =
+                        model.couplings[c].unilateral && fnorm >= -1e-9 * max_normal.max(1.0);
                     let colour = if lifted {
                         rgb(GREY)
                     } else {
@@ -280,7 +282,10 @@ pub fn record_trajectory(
     for (k, support) in model.supports.iter().enumerate() {
         for (j, d) in ["x", "z"].into_iter().enumerate() {
             let col = format!("F_{}_{d}", support.name);
-            let title = ["support forces on the body, x (N)", "support forces on the body, z (N)"][j];
+            let title = [
+                "support forces on the body, x (N)",
+                "support forces on the body, z (N)",
+            ][j];
             let values = s.iter().map(|x| x.support_forces[k][j]);
             plots.add(
                 title,
@@ -450,7 +455,11 @@ pub fn record_modes(
             .fold(0.0, f64::max);
         for row in raw {
             let look = |(tension, v, dn): (bool, [f64; 2], f64)| {
-                let colour = if tension { rgb(GREY) } else { change_colour(dn, max_dn) };
+                let colour = if tension {
+                    rgb(GREY)
+                } else {
+                    change_colour(dn, max_dn)
+                };
                 Look {
                     arrow_colour: rgb(MODE_ARROW),
                     ..Look::new(colour, (!tension).then_some(v), max_arrow, tension)
@@ -473,7 +482,9 @@ pub fn record_modes(
         let values = std::mem::take(&mut deviations[j]);
         plots.add(title, &["plots", "coordinates", &col], &col, unit, values);
     }
-    plots.plots.sort_by_key(|p| std::cmp::Reverse(p.series.len()));
+    plots
+        .plots
+        .sort_by_key(|p| std::cmp::Reverse(p.series.len()));
 
     let mut props = ViewProperties::default();
     let shape_view = props.view(
@@ -670,15 +681,23 @@ fn magnitude_scale(max: f64, grey: &str) -> ColourScale {
 /// Δ normal force of a mode from −`max` (presses harder, red) to +`max` (unloads, blue), grey in tension.
 fn change_scale(max: f64, max_arrow: f64) -> ColourScale {
     let entries = vec![
-        (change_colour(-max, max), format!("{max:.1} N more pressure")),
-        (change_colour(-0.5 * max, max), format!("{:.1} N", 0.5 * max)),
+        (
+            change_colour(-max, max),
+            format!("{max:.1} N more pressure"),
+        ),
+        (
+            change_colour(-0.5 * max, max),
+            format!("{:.1} N", 0.5 * max),
+        ),
         (change_colour(0.0, max), "0 N".to_string()),
         (change_colour(0.5 * max, max), format!("{:.1} N", 0.5 * max)),
         (change_colour(max, max), format!("{max:.1} N unloads")),
         (rgb(GREY), TENSION_LABEL.to_string()),
     ];
     ColourScale {
-        title: format!("spring: Δ normal force in this mode (arrow {ARROW_LENGTH} m = {max_arrow:.0} N)"),
+        title: format!(
+            "spring: Δ normal force in this mode (arrow {ARROW_LENGTH} m = {max_arrow:.0} N)"
+        ),
         entries,
     }
 }
@@ -1024,9 +1043,19 @@ impl<'a> Scene<'a> {
     fn equilibrium_bounds(&self) -> [f64; 4] {
         let u = vec![0.0; self.model().inputs.len()];
         let p = self.sys.placement(&self.sys.equilibrium, &u);
-        let mut b = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
+        let mut b = [
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        ];
         let mut add = |[x, z]: [f64; 2], r: f64| {
-            b = [b[0].min(x - r), b[1].min(z - r), b[2].max(x + r), b[3].max(z + r)];
+            b = [
+                b[0].min(x - r),
+                b[1].min(z - r),
+                b[2].max(x + r),
+                b[3].max(z + r),
+            ];
         };
         for (body, pose) in self.model().bodies.iter().zip(&p.bodies) {
             for v in &body.visuals {
@@ -1346,7 +1375,11 @@ impl<'a> Scene<'a> {
                 .with_colors(arrow_colours)
                 .columns(arrows)?
                 .collect();
-            rec.send_columns(path.join(&EntityPath::from_single_string("force")), index(), columns)?;
+            rec.send_columns(
+                path.join(&EntityPath::from_single_string("force")),
+                index(),
+                columns,
+            )?;
             if !tension_at.is_empty() {
                 let n = tension_at.len();
                 let label = format!("{}: {TENSION_LABEL}", coupling.name);

@@ -102,8 +102,10 @@ fn read_back(path: &Path) -> ReadBack {
                     .map(|(_, col)| col.times_raw().to_vec())
                     .unwrap_or_default();
                 for component in chunk.components_identifiers() {
-                    let spans: Vec<usize> =
-                        chunk.iter_component_offsets(component).map(|s| s.len).collect();
+                    let spans: Vec<usize> = chunk
+                        .iter_component_offsets(component)
+                        .map(|s| s.len)
+                        .collect();
                     if spans.len() == rows.len() {
                         let per_time = e.instances.entry(component.to_string()).or_default();
                         for (t, n) in rows.iter().zip(spans) {
@@ -111,7 +113,10 @@ fn read_back(path: &Path) -> ReadBack {
                         }
                     }
                     let name = component.to_string();
-                    if name.ends_with(":labels") || name.ends_with(":text") || name.ends_with(":state") {
+                    if name.ends_with(":labels")
+                        || name.ends_with(":text")
+                        || name.ends_with(":state")
+                    {
                         for batch in chunk.iter_slices::<String>(component) {
                             e.labels.extend(batch.iter().map(|l| l.to_string()));
                         }
@@ -285,7 +290,11 @@ fn trajectory_recording_reads_back_with_its_entities_and_time_points() {
     // The colour scale is drawn in the 3-D view, in newtons.
     let scale = rb.entity("/world/colour_scale");
     assert!(scale.static_rows > 0);
-    assert!(scale.labels.iter().any(|l| l.ends_with(" N")), "{:?}", scale.labels);
+    assert!(
+        scale.labels.iter().any(|l| l.ends_with(" N")),
+        "{:?}",
+        scale.labels
+    );
     assert!(scale.labels.iter().any(|l| l == "lifted off"));
     assert_blueprint_properties(&rb);
     // Nothing else moves on sim_time.
@@ -299,14 +308,24 @@ fn trajectory_recording_reads_back_with_its_entities_and_time_points() {
     assert_eq!(on_sim_time, expected);
 }
 
-#[test]
-fn modes_recording_animates_every_mode() {
+/// The example body's modes recorded into `dir/name` (`cycles` of `fpc` frames, amplitude `scale`).
+fn record_example_modes(
+    dir: &Path,
+    name: &str,
+    (cycles, fpc, scale): (usize, usize, f64),
+) -> (System, Vec<seatdyn::analysis::Mode>, PathBuf) {
     let sys = example_system();
     let ms = modes(&linearise(&sys)).unwrap();
+    let path = dir.join(name);
+    record_modes(&sys, &ms, &path, cycles, fpc, scale).unwrap();
+    (sys, ms, path)
+}
+
+#[test]
+fn modes_recording_animates_every_mode() {
     let (cycles, fpc) = (2, 6);
     let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("modes.rrd");
-    record_modes(&sys, &ms, &path, cycles, fpc, 0.05).unwrap();
+    let (sys, ms, path) = record_example_modes(dir.path(), "modes.rrd", (cycles, fpc, 0.05));
     assert_eq!(files_in(dir.path()), vec![path.clone()]);
 
     let rb = read_back(&path);
@@ -326,8 +345,16 @@ fn modes_recording_animates_every_mode() {
     let starts: Vec<i64> = (0..ms.len()).map(|k| (k * cycles * fpc) as i64).collect();
     assert_eq!(rb.time_points("/modes/current", "frame"), starts);
     assert_eq!(rb.time_points("/world/mode_label", "frame"), starts);
-    assert_eq!(rb.time_points("/modes/timeline", "frame"), starts, "one segment per mode");
-    assert_eq!(rb.time_points("/world/colour_scale", "frame"), starts, "a scale per mode");
+    assert_eq!(
+        rb.time_points("/modes/timeline", "frame"),
+        starts,
+        "one segment per mode"
+    );
+    assert_eq!(
+        rb.time_points("/world/colour_scale", "frame"),
+        starts,
+        "a scale per mode"
+    );
     let segments = &rb.entity("/modes/timeline").labels;
     assert_eq!(segments.len(), ms.len());
     assert!(segments[0].starts_with("1: "), "{segments:?}");
@@ -396,20 +423,22 @@ fn identically_zero_series_are_left_out_and_named() {
     record_trajectory(&sys, &traj, &path, "zero x").unwrap();
     let rb = read_back(&path);
     assert!(!rb.entities.contains_key("/plots/inputs/u_seat_x"));
-    assert_eq!(rb.time_points("/plots/inputs/u_seat_z", "sim_time").len(), 5);
+    assert_eq!(
+        rb.time_points("/plots/inputs/u_seat_z", "sim_time").len(),
+        5
+    );
     let info = rb.entity("/info").labels.join("\n");
-    assert!(info.contains("Not plotted (identically zero over the recording): `u_seat_x`"), "{info}");
+    assert!(
+        info.contains("Not plotted (identically zero over the recording): `u_seat_x`"),
+        "{info}"
+    );
 }
 
 #[test]
 fn a_one_sided_contact_in_tension_in_a_mode_is_labelled_and_has_no_arrow() {
-    let sys = example_system();
-    let ms = modes(&linearise(&sys)).unwrap();
-    let (cycles, fpc) = (1, 8);
     let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("modes.rrd");
     // A large amplitude, so that the linear modes unload some contact past its preload.
-    record_modes(&sys, &ms, &path, cycles, fpc, 0.5).unwrap();
+    let (sys, _, path) = record_example_modes(dir.path(), "modes.rrd", (1, 8, 0.5));
     let rb = read_back(&path);
     let mut labelled = 0;
     for c in sys.model.couplings.iter().filter(|c| c.unilateral) {
@@ -429,12 +458,14 @@ fn a_one_sided_contact_in_tension_in_a_mode_is_labelled_and_has_no_arrow() {
             assert_eq!(arrows[frame], 1 - n, "{} frame {frame}", c.name);
             labelled += n;
         }
-        assert!(e.labels.iter().all(|l| l == &format!("{}: {TENSION_LABEL}", c.name)));
+        assert!(e
+            .labels
+            .iter()
+            .all(|l| l == &format!("{}: {TENSION_LABEL}", c.name)));
     }
     assert!(labelled > 0, "some contact is in tension at amplitude 0.5");
     // At the default amplitude the contacts stay compressed and every frame has its arrows.
-    let quiet = dir.path().join("quiet.rrd");
-    record_modes(&sys, &ms, &quiet, cycles, fpc, 0.001).unwrap();
+    let (_, _, quiet) = record_example_modes(dir.path(), "quiet.rrd", (1, 8, 0.001));
     let rb = read_back(&quiet);
     for c in &sys.model.couplings {
         let arrows = &rb
