@@ -6,6 +6,7 @@ use anyhow::bail;
 use seatdyn::analysis::{frequencies, frequency_response, linearise};
 use seatdyn::model::Model;
 use seatdyn::output::frf_csv::write_frf_csv;
+use seatdyn::output::guard::ReadFiles;
 
 use super::choices::MethodArg;
 
@@ -66,6 +67,7 @@ pub struct FrfArgs {
 /// Runs `seatdyn frf`.
 pub fn run(args: &FrfArgs) -> anyhow::Result<()> {
     let sys = super::load_system(&args.posture)?;
+    super::refuse_inputs(&ReadFiles::of_model(&sys.model), args.output.as_deref())?;
     let freqs = grid(args)?;
     let inputs = inputs(&sys.model, &args.inputs)?;
     if args.nonlinear {

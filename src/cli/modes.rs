@@ -34,17 +34,24 @@ pub struct ModesArgs {
 /// Runs `seatdyn modes`.
 pub fn run(args: &ModesArgs) -> anyhow::Result<()> {
     let sys = super::load_system(&args.posture)?;
+    let record = args
+        .record
+        .as_deref()
+        .map(super::simulate::recording_path)
+        .transpose()?;
+    let outputs = [&args.output, &args.shapes, &record];
+    super::refuse_inputs(
+        &ReadFiles::of_model(&sys.model),
+        outputs.iter().filter_map(|p| p.as_deref()),
+    )?;
     let lin = linearise(&sys);
     let modes =
         modes(&lin).context("the mass matrix is singular or the eigenvalue iteration failed")?;
-    let read = ReadFiles::of_model(&sys.model);
-    let outputs = [&args.output, &args.shapes, &args.record];
-    super::refuse_inputs(&read, outputs.iter().filter_map(|p| p.as_deref()))?;
     super::write_output(args.output.as_deref(), |w| write_modes_csv(&modes, w))?;
     if let Some(path) = &args.shapes {
         super::write_output(Some(path), |w| write_shapes_csv(&sys.model, &modes, w))?;
     }
-    if let Some(path) = &args.record {
+    if let Some(path) = &record {
         // Two cycles of 24 frames per mode: smooth enough to read, small enough to share.
         super::write_recording(path, |p| {
             seatdyn::output::recording::record_modes(&sys, &modes, p, 2, 24, args.scale)

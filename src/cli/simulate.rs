@@ -6,6 +6,7 @@ use seatdyn::analysis::excitation::Excitations;
 use seatdyn::analysis::integrator::{simulate, SimulationOptions};
 use seatdyn::analysis::trajectory::Trajectory;
 use seatdyn::mechanics::System;
+use seatdyn::output::guard::ReadFiles;
 use seatdyn::output::trajectory_csv::write_trajectory_csv;
 
 use super::choices::{ContactArg, Engine};
@@ -62,11 +63,20 @@ pub struct SimulateArgs {
 /// Runs `seatdyn simulate`.
 pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let sys = super::load_system(&args.posture)?;
-    let traj = run_simulation(&sys, &args.excitations, args)?;
+    let exc = Excitations::parse(&args.excitations, &sys.model, Path::new("."))?;
+    let mut read = ReadFiles::of_model(&sys.model);
+    for f in exc.files() {
+        read.add_as(f, "the measured excitation");
+    }
+    // Where the recording goes is settled, and every output checked, before the run.
+    let record = args.record.as_deref().map(recording_path).transpose()?;
+    let outputs = args.output.iter().chain(record.iter()).map(PathBuf::as_path);
+    super::refuse_inputs(&read, outputs)?;
+    let traj = run_simulation(&sys, &exc, args)?;
     super::write_output(args.output.as_deref(), |w| {
         write_trajectory_csv(&sys.model, &traj, w)
     })?;
-    if let Some(path) = &args.record {
+    if let Some(path) = &record {
         super::write_recording(path, |p| {
             seatdyn::output::recording::record_trajectory(&sys, &traj, p, &sys.model.name)
         })?;
@@ -77,10 +87,9 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
 /// Parses the excitations and integrates, with a progress bar on long runs.
 pub fn run_simulation(
     sys: &System,
-    specs: &[String],
+    exc: &Excitations,
     args: &SimulateArgs,
 ) -> anyhow::Result<Trajectory> {
-    let exc = Excitations::parse(specs, &sys.model, Path::new("."))?;
     let duration = args.duration.or(exc.natural_duration()).unwrap_or(10.0);
     let input = |t: f64, u: &mut [f64], ud: &mut [f64], udd: &mut [f64]| exc.at(t, u, ud, udd);
     let opts = SimulationOptions {
