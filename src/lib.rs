@@ -10,10 +10,10 @@
 //! z up), the body lives in the x–z plane, pitch is rotation about +y (positive tips +z towards +x).
 #![warn(missing_docs)]
 
-pub mod planar;
-pub mod model;
-pub mod mechanics;
 pub mod analysis;
 pub mod exposure;
-pub mod validation;
+pub mod mechanics;
+pub mod model;
 pub mod output;
+pub mod planar;
+pub mod validation;

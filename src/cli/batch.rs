@@ -4,9 +4,9 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use seatdyn::validation::sensitivity::{self, batch_checks, batch_grid, Plan, Shard, Vary};
 use seatdyn::model::Model;
 use seatdyn::output::variants;
+use seatdyn::validation::sensitivity::{self, batch_checks, batch_grid, Plan, Shard, Vary};
 
 /// Options of a Monte Carlo batch (part of `seatdyn validate`).
 #[derive(clap::Args, Debug, Clone)]
@@ -84,8 +84,7 @@ pub fn run(paths: &[PathBuf], args: &BatchArgs, report: Option<&Path>) -> anyhow
         .build()
         .context("cannot start the worker threads")?;
     let started = std::time::Instant::now();
-    let results = pool
-        .install(|| sensitivity::run(&models, &plan, shard, &check, &tick))?;
+    let results = pool.install(|| sensitivity::run(&models, &plan, shard, &check, &tick))?;
     bar.finish_and_clear();
     let (checks, params) = sensitivity::rows(&results);
     let failed_equilibrium = results.iter().filter(|r| r.error.is_some()).count();
@@ -108,13 +107,22 @@ fn print_summary(
 ) -> anyhow::Result<()> {
     say!(
         "{:<26} {:<26} {:>6} {:>7} {:>10} {:>10} {:>10}  most correlated parameter",
-        "check", "posture", "n", "passed", "p05", "p50", "p95"
+        "check",
+        "posture",
+        "n",
+        "passed",
+        "p05",
+        "p50",
+        "p95"
     )?;
     for s in sensitivity::summarise(checks, params) {
         if s.n == 0 {
             say!(
                 "{:<26} {:<26} {:>6} {:>7}  not applicable in this batch",
-                s.id, s.posture, 0, "n/a"
+                s.id,
+                s.posture,
+                0,
+                "n/a"
             )?;
             continue;
         }

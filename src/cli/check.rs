@@ -72,7 +72,9 @@ fn print_report(sys: &System, lin: &LinearModel) -> anyhow::Result<()> {
     for b in &m.bodies {
         say!(
             "  {:<16} {:>8.3} kg   iyy {:.4} kg·m²",
-            b.name, b.mass, b.iyy
+            b.name,
+            b.mass,
+            b.iyy
         )?;
     }
     say!("\nstatic support loads (force on the body, seat frame)")?;
@@ -84,7 +86,9 @@ fn print_report(sys: &System, lin: &LinearModel) -> anyhow::Result<()> {
         };
         say!(
             "  {:<16} x {:>9.2} N   z {:>9.2} N   ({share:.1} % of the weight)",
-            s.name, f[0], f[1]
+            s.name,
+            f[0],
+            f[1]
         )?;
     }
     say!(

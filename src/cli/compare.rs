@@ -43,7 +43,12 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<()> {
     if let Some(s) = &args.spectrum {
         read.add_as(s, "the spectrum");
     }
-    let outputs = || args.output.iter().chain(args.plot.iter()).map(PathBuf::as_path);
+    let outputs = || {
+        args.output
+            .iter()
+            .chain(args.plot.iter())
+            .map(PathBuf::as_path)
+    };
     for p in &args.postures {
         let sys = super::load_system(p)?;
         read.extend(&ReadFiles::of_model(&sys.model));

@@ -4,9 +4,7 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use seatdyn::exposure::{
-    evaluate_record, ExposureReport, ExposureRequest, SeatSpec, SignalSpec,
-};
+use seatdyn::exposure::{evaluate_record, ExposureReport, ExposureRequest, SeatSpec, SignalSpec};
 use seatdyn::output::atomic::write_atomic;
 use seatdyn::output::guard::ReadFiles;
 use seatdyn::output::plots::{third_octave_figure, write_svg};
@@ -45,7 +43,9 @@ pub fn run(args: &ExposureArgs) -> anyhow::Result<()> {
         .iter()
         .find(|h| !(h.is_finite() && **h > 0.0 && **h <= 24.0))
     {
-        anyhow::bail!("--exposure-h {h}: a daily exposure period is a positive number of hours, at most 24");
+        anyhow::bail!(
+            "--exposure-h {h}: a daily exposure period is a positive number of hours, at most 24"
+        );
     }
     let mut read = ReadFiles::new();
     read.add_as(&args.record, "the record");
@@ -83,16 +83,31 @@ pub fn run(args: &ExposureArgs) -> anyhow::Result<()> {
 fn print_summary(r: &ExposureReport) -> anyhow::Result<()> {
     say!(
         "record: {:.1} s at {:.3} Hz",
-        r.duration_s, r.sampling_rate_hz
+        r.duration_s,
+        r.sampling_rate_hz
     )?;
     say!(
         "{:<20} {:>3} {:>5} {:>10} {:>10} {:>10} {:>10} {:>7}",
-        "signal", "W", "k", "a_w m/s²", "MTVV", "VDV", "eVDV", "crest"
+        "signal",
+        "W",
+        "k",
+        "a_w m/s²",
+        "MTVV",
+        "VDV",
+        "eVDV",
+        "crest"
     )?;
     for s in &r.signals {
         say!(
             "{:<20} {:>3} {:>5.2} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>7.2}",
-            s.column, s.weighting, s.k, s.a_w, s.mtvv, s.vdv, s.evdv, s.crest_factor
+            s.column,
+            s.weighting,
+            s.k,
+            s.a_w,
+            s.mtvv,
+            s.vdv,
+            s.evdv,
+            s.crest_factor
         )?;
         if let Some(msdv) = s.msdv {
             say!("{:<20} MSDV {msdv:.4} m/s^1.5", "")?;
@@ -107,7 +122,9 @@ fn print_summary(r: &ExposureReport) -> anyhow::Result<()> {
     }
     say!(
         "vector sum: a_v = {:.4} m/s², VDV = {:.4} m/s^1.75; comfort: {}",
-        r.vector_sum.a_v, r.vector_sum.vdv, r.comfort
+        r.vector_sum.a_v,
+        r.vector_sum.vdv,
+        r.comfort
     )?;
     if let Some(d) = &r.daily {
         say!(

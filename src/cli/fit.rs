@@ -126,7 +126,9 @@ fn command_line() -> String {
 fn print_summary(r: &FitReport) -> anyhow::Result<()> {
     say!(
         "{:<44} {:>12} {:>12}  bounds",
-        "parameter", "before", "fitted"
+        "parameter",
+        "before",
+        "fitted"
     )?;
     for ((p, v0), v) in r.params.iter().zip(&r.initial).zip(&r.values) {
         say!(

@@ -70,7 +70,11 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     }
     // Where the recording goes is settled, and every output checked, before the run.
     let record = args.record.as_deref().map(recording_path).transpose()?;
-    let outputs = args.output.iter().chain(record.iter()).map(PathBuf::as_path);
+    let outputs = args
+        .output
+        .iter()
+        .chain(record.iter())
+        .map(PathBuf::as_path);
     super::refuse_inputs(&read, outputs)?;
     let traj = run_simulation(&sys, &exc, args)?;
     super::write_output(args.output.as_deref(), |w| {

@@ -4,13 +4,13 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use seatdyn::validation::datasets::{load_dir, Dataset};
-use seatdyn::validation::softening::{softening_check, SOFTENING_POSTURE};
+use seatdyn::output::report::write_report;
 use seatdyn::validation::checks::{
     all_passed, cross_posture_checks, dataset_checks, posture_checks, posture_response, status,
     CheckResult,
 };
-use seatdyn::output::report::write_report;
+use seatdyn::validation::datasets::{load_dir, Dataset};
+use seatdyn::validation::softening::{softening_check, SOFTENING_POSTURE};
 
 /// Checks the postures' linear models against the biodynamic targets (data/biodynamics/targets.yaml)
 /// and against curve datasets.
@@ -176,7 +176,11 @@ fn print_table(results: &[CheckResult]) -> anyhow::Result<()> {
         .max(20);
     say!(
         "{:<wid$} {:<wpo$} {:>10}  {:<7} {:<40} note",
-        "check", "posture", "measured", "status", "target"
+        "check",
+        "posture",
+        "measured",
+        "status",
+        "target"
     )?;
     for r in results {
         say!(

@@ -261,7 +261,10 @@ pub fn evaluate_reader(
         .enumerate()
         .find(|(_, m)| !(m.a_w.is_finite() && m.vdv.is_finite() && m.mtvv.is_finite()))
     {
-        let column = request.signals.get(i).map_or("the seat or floor column", |s| s.column.as_str());
+        let column = request
+            .signals
+            .get(i)
+            .map_or("the seat or floor column", |s| s.column.as_str());
         return Err(RecordError {
             path: reader.path().to_path_buf(),
             line: 0,

@@ -24,8 +24,8 @@ pub mod weighting;
 
 pub use evaluate::{evaluate_record, ExposureReport, ExposureRequest, SeatSpec, SignalSpec};
 pub use filter::WeightingFilter;
-pub use sections::DigitalDesign;
 pub use metrics::{MetricsAccumulator, SignalMetrics};
 pub use record::{RecordError, RecordReader};
 pub use seat::{seat_from_frf, seat_from_frf_bands, seat_from_rms};
+pub use sections::DigitalDesign;
 pub use weighting::{Weighting, ALL_WEIGHTINGS};

@@ -121,4 +121,3 @@ fn band_pass(n: i32, fs_hz: f64) -> [Biquad; 3] {
     let (s1, s2) = ((p * b + disc) / 2.0, (p * b - disc) / 2.0);
     [real, section(s1), section(s2)]
 }
-

@@ -30,9 +30,6 @@ pub enum ResolvedEnd {
     },
 }
 
-/// The former name of [`ResolvedEnd`], kept while `output::recording` still uses it.
-pub use ResolvedEnd as CouplingEnd2;
-
 /// A coupling made ready: resolved end and rest deflections.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ResolvedCoupling {

@@ -369,7 +369,8 @@ pub const MAX_INPUT_BYTES: u64 = 4 << 20;
 
 /// Reads a model input file (`what`: `posture`, `URDF`), refusing one larger than [`MAX_INPUT_BYTES`].
 pub fn read_input(path: &Path, what: &str) -> Result<String, LoadError> {
-    let cannot = |e: std::io::Error| LoadError::at(path, None, None, format!("cannot read the {what}: {e}"));
+    let cannot =
+        |e: std::io::Error| LoadError::at(path, None, None, format!("cannot read the {what}: {e}"));
     let size = std::fs::metadata(path).map_err(cannot)?.len();
     if size > MAX_INPUT_BYTES {
         return Err(LoadError::at(

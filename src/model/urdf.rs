@@ -141,9 +141,8 @@ impl UrdfTree {
 
 /// Reads and validates the URDF at `path`.
 pub fn read_urdf(path: &Path) -> Result<UrdfTree, LoadError> {
-    let text = super::read_input(path, "model").map_err(|e| {
-        e.hint("the posture's `model:` path is relative to the posture file")
-    })?;
+    let text = super::read_input(path, "model")
+        .map_err(|e| e.hint("the posture's `model:` path is relative to the posture file"))?;
     parse_urdf(path, &text)
 }
 

@@ -189,7 +189,10 @@ mod tests {
         fs::write(&target, "old").unwrap();
         std::os::unix::fs::symlink("real.csv", &link).unwrap();
         write_atomic(&link, |w| w.write_all(b"new")).unwrap();
-        assert!(fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+        assert!(fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink());
         assert_eq!(fs::read_to_string(&target).unwrap(), "new");
         assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 2);
     }
@@ -198,10 +201,16 @@ mod tests {
     fn a_device_is_written_through_not_replaced() {
         use std::os::unix::fs::FileTypeExt;
         write_atomic(Path::new("/dev/null"), |w| w.write_all(b"x")).unwrap();
-        assert!(fs::metadata("/dev/null").unwrap().file_type().is_char_device());
+        assert!(fs::metadata("/dev/null")
+            .unwrap()
+            .file_type()
+            .is_char_device());
         let e = write_atomic(Path::new("/dev/full"), |w| w.write_all(&[0; 100_000]));
         assert!(e.is_err(), "a full device reports the error");
-        assert!(fs::metadata("/dev/full").unwrap().file_type().is_char_device());
+        assert!(fs::metadata("/dev/full")
+            .unwrap()
+            .file_type()
+            .is_char_device());
     }
 
     #[test]

@@ -284,7 +284,8 @@ pub fn write_fitted(
             fitted: c,
         });
     }
-    tmp.rename_to(&target).map_err(|source| write_error(out, source))
+    tmp.rename_to(&target)
+        .map_err(|source| write_error(out, source))
 }
 
 fn write_error(out: &Path, source: std::io::Error) -> FittedPostureError {

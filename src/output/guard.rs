@@ -105,7 +105,10 @@ mod tests {
         read.add_as(&input, "the posture");
         for spelling in ["p.yaml", "sub/../p.yaml", "./link.yaml", "hard.yaml"] {
             let e = read.check(&dir.path().join(spelling)).unwrap_err();
-            assert!(e.to_string().contains("is the posture of this command"), "{e}");
+            assert!(
+                e.to_string().contains("is the posture of this command"),
+                "{e}"
+            );
         }
         assert!(read.check(&dir.path().join("new.csv")).is_ok());
         assert!(read.check(Path::new("/dev/null")).is_ok());

@@ -109,7 +109,11 @@ impl FreqAxis {
             for m in 1..10 {
                 let f = m as f64 * 10f64.powi(d);
                 if (lo..=hi).contains(&f) {
-                    if [1, 2, 5].contains(&m) { ticks.push(f) } else { minor.push(f) }
+                    if [1, 2, 5].contains(&m) {
+                        ticks.push(f)
+                    } else {
+                        minor.push(f)
+                    }
                 }
             }
         }
@@ -175,7 +179,11 @@ fn points(p: &Panel, s: &Series, axis: &FreqAxis) -> Vec<(f64, f64)> {
 /// The y range of a panel over the visible frequencies: 5 % margins, and when the panel carries the
 /// legend, a band on top for it so that it never hides a peak.
 fn y_range(p: &Panel, axis: &FreqAxis, legend: bool) -> (f64, f64) {
-    let visible = p.series.iter().flat_map(|s| points(p, s, axis)).map(|(_, v)| v);
+    let visible = p
+        .series
+        .iter()
+        .flat_map(|s| points(p, s, axis))
+        .map(|(_, v)| v);
     let (lo, hi) = visible.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
         (a.min(v), b.max(v))
     });
@@ -286,7 +294,10 @@ fn draw(fig: &Figure, svg: &mut String, height: u32) -> PlotResult<()> {
 /// centre frequency, both on logarithmic axes, over the bands analysed.
 pub fn third_octave_figure(names: &[String], spectra: &[Vec<BandLevel>]) -> Figure {
     let bands = spectra.iter().flatten();
-    let lo = bands.clone().map(|l| l.lower_hz).fold(f64::INFINITY, f64::min);
+    let lo = bands
+        .clone()
+        .map(|l| l.lower_hz)
+        .fold(f64::INFINITY, f64::min);
     let hi = bands.map(|l| l.upper_hz).fold(0.0, f64::max);
     let (lo, hi) = if lo < hi { (lo, hi) } else { (0.1, 400.0) };
     let series = names

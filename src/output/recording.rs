@@ -58,10 +58,13 @@ use rerun::{
 
 use crate::analysis::trajectory::Trajectory;
 use crate::analysis::Mode;
-use crate::mechanics::system::CouplingEnd2;
+use crate::mechanics::ResolvedEnd;
 use crate::mechanics::{ContactLaw, Coordinates, Evaluation, InputMotion, Placement, System};
-use crate::model::{Direction, Geometry, Model, Pose2};
+use crate::model::{Direction, Geometry, Model};
+#[cfg(test)]
 use crate::output::atomic::temporary_sibling;
+use crate::output::atomic::{resolve_links, Temporary};
+use crate::planar::{Planar, Pose2, Rot2};
 
 /// The timeline every recording is on (seconds of simulated time).
 pub const SIM_TIME: &str = "sim_time";
@@ -960,7 +963,11 @@ fn write_atomically(
     props: &ViewProperties,
     fill: impl FnOnce(&RecordingStream) -> Result<(), rerun::RecordingStreamError>,
 ) -> Result<(), RecordingError> {
-    let tmp = temporary_sibling(path);
+    let target = resolve_links(path).map_err(|source| RecordingError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let tmp = Temporary::new(&target);
     let rerun_err = |e: &dyn std::fmt::Display| RecordingError::Rerun {
         path: path.to_path_buf(),
         message: e.to_string(),
@@ -971,30 +978,27 @@ fn write_atomically(
         let rec = RecordingStreamBuilder::new(app.0)
             .recording_name(app.1)
             .enabled(true) // a file the user asked for is written whatever RERUN=off says
-            .save(&tmp)
+            .save(tmp.path())
             .map_err(|e| rerun_err(&e))?;
         rec.set_log_time_enabled(false);
         rec.send_blueprint(msgs, activation);
         fill(&rec).map_err(|e| rerun_err(&e))?;
         rec.flush_blocking().map_err(|e| rerun_err(&e))?;
         drop(rec); // closes the file sink: its writer thread writes the footer and exits
-        File::open(&tmp)
+        File::open(tmp.path())
             .and_then(|f| f.sync_all())
             .map_err(|source| RecordingError::Io {
-                path: tmp.clone(),
+                path: tmp.path().to_path_buf(),
                 source,
             })
     })();
-    let result = result.and_then(|()| {
-        fs::rename(&tmp, path).map_err(|source| RecordingError::Io {
+    // The temporary file is removed when `tmp` drops, unless it was renamed over the destination.
+    result.and_then(|()| {
+        tmp.rename_to(&target).map_err(|source| RecordingError::Io {
             path: path.to_path_buf(),
             source,
         })
-    });
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
-    }
-    result
+    })
 }
 
 /// The static drawing of a model and how to log its motion.
@@ -1240,7 +1244,7 @@ impl<'a> Scene<'a> {
             .couplings
             .iter()
             .filter_map(|c| match c.end {
-                CouplingEnd2::Support { support, point } if support == s => Some(point[0]),
+                ResolvedEnd::Support { support, point } if support == s => Some(point[0]),
                 _ => None,
             })
             .collect();
@@ -1269,24 +1273,28 @@ impl<'a> Scene<'a> {
     /// The pitch of coupling `c`'s `b` frame (its z axis is the contact normal n).
     fn end_pitch(&self, p: &Placement, c: usize) -> f64 {
         match self.sys.couplings[c].end {
-            CouplingEnd2::Support { support, .. } => p.supports[support].pitch,
-            CouplingEnd2::Body { body, .. } => p.bodies[body].pitch,
+            ResolvedEnd::Support { support, .. } => p.supports[support].pitch,
+            ResolvedEnd::Body { body, .. } => p.bodies[body].pitch,
         }
     }
 
     /// The force (seat-frame x, z; N) coupling `c` with forces [normal, shear] exerts on the body:
     /// −(f_n n + f_t t), n = b's z axis, t = b's x axis.
     fn force_on_body(&self, p: &Placement, c: usize, [fnorm, fshear]: [f64; 2]) -> [f64; 2] {
-        let (s, co) = self.end_pitch(p, c).sin_cos();
-        [-(fnorm * s + fshear * co), -(fnorm * co - fshear * s)]
+        let r = Rot2::new(self.end_pitch(p, c));
+        let (n, t) = (r.z_axis(), r.x_axis());
+        [
+            -(fnorm * n.x() + fshear * t.x()),
+            -(fnorm * n.z() + fshear * t.z()),
+        ]
     }
 
     /// The spring of coupling `c`: a zig-zag from SPRING_LENGTH behind b's surface (fixed in b's frame) to
     /// the body point a, in the plane y = side_y.
     fn spring(&self, p: &Placement, c: usize) -> Vec<[f32; 3]> {
         let (a, b) = p.couplings[c];
-        let (s, co) = self.end_pitch(p, c).sin_cos();
-        let start = [b[0] - SPRING_LENGTH * s, b[1] - SPRING_LENGTH * co];
+        let n = Rot2::new(self.end_pitch(p, c)).z_axis();
+        let start = [b[0] - SPRING_LENGTH * n.x(), b[1] - SPRING_LENGTH * n.z()];
         let axis = [a[0] - start[0], a[1] - start[1]];
         let len = axis[0].hypot(axis[1]).max(1e-9);
         let side = [-axis[1] / len * SPRING_WIDTH, axis[0] / len * SPRING_WIDTH];

@@ -8,7 +8,9 @@ use std::path::{Path, PathBuf};
 use super::atomic::write_atomic;
 use super::plots::{curve_figure, posture_figures, write_svg, Figure};
 use super::table::csv_field;
-use crate::validation::checks::{all_passed, status, CheckResult, CurveComparison, PostureResponse};
+use crate::validation::checks::{
+    all_passed, status, CheckResult, CurveComparison, PostureResponse,
+};
 use crate::validation::datasets::CurveMetrics;
 
 /// A report file that cannot be written.

@@ -6,12 +6,12 @@ use std::path::{Path, PathBuf};
 
 use crate::analysis::eigen::C64;
 use crate::analysis::{frequency_response, linearise, modes, FrfError, Method};
-use crate::validation::features::{features_of, FeatureError, Features};
 use crate::exposure::seat::{seat_from_frf, SeatError};
 use crate::exposure::weighting::Weighting;
-use crate::validation::checks::grid;
 use crate::mechanics::System;
 use crate::model::LoadError;
+use crate::validation::checks::grid;
+use crate::validation::features::{features_of, FeatureError, Features};
 
 /// The supports that get load columns (DESIGN.md's names); a posture without one leaves its cells empty.
 pub const LOAD_SUPPORTS: [&str; 4] = ["seat_pan", "backrest", "floor", "steering_wheel"];
@@ -251,4 +251,3 @@ pub fn compare_posture(
     };
     Ok((row, curves))
 }
-

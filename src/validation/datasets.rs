@@ -20,8 +20,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::analysis::eigen::C64;
 use crate::analysis::Frf;
-use crate::validation::peak::parabolic_peak;
 use crate::model::LoadError;
+use crate::validation::peak::parabolic_peak;
 
 /// The fewest points a curve may have: a peak needs a sample on either side of it.
 pub const MIN_POINTS: usize = 3;

@@ -96,4 +96,3 @@ pub fn features_of(
         zeta,
     })
 }
-

@@ -139,17 +139,21 @@ pub enum VaryError {
 /// too), or one with more than one `*`.
 pub fn check_matches(models: &[Model], vary: &[Vary]) -> Result<(), VaryError> {
     for v in vary {
-        let matches = |m: &Model| {
-            parameters::list(m)
-                .iter()
-                .any(|p| glob(&v.path, &p.path))
-        };
+        let matches = |m: &Model| parameters::list(m).iter().any(|p| glob(&v.path, &p.path));
         if v.path.matches('*').count() > 1 || !models.iter().any(matches) {
             let valid = models.first().map(parameters::list).unwrap_or_default();
             return Err(VaryError::NoMatch {
                 pattern: v.path.clone(),
-                postures: models.iter().map(|m| m.name.as_str()).collect::<Vec<_>>().join(", "),
-                valid: valid.iter().map(|p| p.path.as_str()).collect::<Vec<_>>().join(", "),
+                postures: models
+                    .iter()
+                    .map(|m| m.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                valid: valid
+                    .iter()
+                    .map(|p| p.path.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", "),
             });
         }
     }

@@ -6,8 +6,9 @@
 //! A linear body, or one whose only nonlinearity is geometric and unilateral contact that keeps touching,
 //! shows no shift; the check then fails, as it should.
 
-use super::peak::parabolic_peak;
 use super::checks::CheckResult;
+use super::peak::parabolic_peak;
+use super::targets::{SofteningTarget, Targets};
 use crate::analysis::excitation::{ExcitationError, Excitations, RandomVibration, Signal};
 use crate::analysis::integrator::SimulationError;
 use crate::analysis::measured_frf::{measure, MeasureError, MeasureOptions};
@@ -37,7 +38,12 @@ impl Default for SofteningTest {
     /// 5 Hz is below 0.1 % at this step), 8 s segments (0.125 Hz resolution, 14 averages).
     fn default() -> Self {
         SofteningTest {
-            magnitudes: [0.25, 2.0],
+            magnitudes: Targets::shipped()
+                .softening()
+                .expect(
+                    "the shipped targets.yaml holds magnitude_softening (a unit test parses it)",
+                )
+                .magnitudes_rms,
             band: (0.5, 20.0),
             duration: 120.0,
             dt: 4e-3,
@@ -133,6 +139,10 @@ pub fn resonance(
 /// (the source reports about 2 Hz; the tolerance is ours).
 pub fn magnitude_softening(sys: &System, test: &SofteningTest) -> CheckResult {
     let [lo, hi] = test.magnitudes;
+    let target = match Targets::shipped().softening() {
+        Ok(t) => t,
+        Err(e) => return not_computed(&sys.model.name, e.to_string(), true),
+    };
     let mut r = CheckResult {
         id: "magnitude_softening".into(),
         posture: sys.model.name.clone(),
@@ -140,7 +150,14 @@ pub fn magnitude_softening(sys: &System, test: &SofteningTest) -> CheckResult {
             "H1 AM resonance at {hi} minus that at {lo} m/s2 r.m.s. (Hz; nonlinear time domain)"
         ),
         measured: f64::NAN,
-        target: "-2 Hz (about 6 Hz to 4 Hz), passes within -1 to -3 Hz (tolerance ours)".into(),
+        target: format!(
+            "{} (tolerance ours)",
+            target_text(&target)
+                + &format!(
+                    ", passes within {} to {} Hz",
+                    target.shift_hz[1], target.shift_hz[0]
+                )
+        ),
         applicable: true,
         passed: false,
         note: String::new(),
@@ -148,7 +165,7 @@ pub fn magnitude_softening(sys: &System, test: &SofteningTest) -> CheckResult {
     match (resonance(sys, test, lo), resonance(sys, test, hi)) {
         (Ok(a), Ok(b)) => {
             r.measured = b.frequency_hz - a.frequency_hz;
-            r.passed = (-3.0..=-1.0).contains(&r.measured);
+            r.passed = (target.shift_hz[0]..=target.shift_hz[1]).contains(&r.measured);
             r.note = format!(
                 "{lo} m/s2: {:.2} Hz ({:.1} kg), {hi} m/s2: {:.2} Hz ({:.1} kg); min coherence {:.3}/{:.3}; {} s at dt {} s, {} s segments",
                 a.frequency_hz,
@@ -175,19 +192,35 @@ pub const SOFTENING_POSTURE: &str = "normal-no-backrest";
 pub fn softening_check(systems: &[&System]) -> CheckResult {
     match systems.iter().find(|s| s.model.name == SOFTENING_POSTURE) {
         Some(sys) => magnitude_softening(sys, &SofteningTest::default()),
-        None => CheckResult {
-            id: "magnitude_softening".into(),
-            posture: "*".into(),
-            quantity:
-                "H1 AM resonance at 2.0 minus that at 0.25 m/s2 r.m.s. (Hz; nonlinear time domain)"
-                    .into(),
-            measured: f64::NAN,
-            target: "-2 Hz (about 6 Hz to 4 Hz)".into(),
-            applicable: false,
-            passed: false,
-            note: format!(
-                "not applicable (runs on the posture `{SOFTENING_POSTURE}`, not in this run)"
-            ),
-        },
+        None => not_computed(
+            "*",
+            format!("not applicable (runs on the posture `{SOFTENING_POSTURE}`, not in this run)"),
+            false,
+        ),
+    }
+}
+
+/// `-2 Hz (about 6 Hz to 4 Hz)`: the source's shift and resonances.
+fn target_text(t: &SofteningTarget) -> String {
+    let [f_lo, f_hi] = t.frequencies_hz;
+    format!("{} Hz (about {f_lo} Hz to {f_hi} Hz)", f_hi - f_lo)
+}
+
+/// The row of a softening check that was not computed: not applicable (`applicable` false) or failed
+/// because its target is unusable.
+fn not_computed(posture: &str, note: String, applicable: bool) -> CheckResult {
+    let target = Targets::shipped().softening();
+    let [lo, hi] = target.as_ref().map_or([f64::NAN; 2], |t| t.magnitudes_rms);
+    CheckResult {
+        id: "magnitude_softening".into(),
+        posture: posture.into(),
+        quantity: format!(
+            "H1 AM resonance at {hi:?} minus that at {lo:?} m/s2 r.m.s. (Hz; nonlinear time domain)"
+        ),
+        measured: f64::NAN,
+        target: target.as_ref().map(target_text).unwrap_or_default(),
+        applicable,
+        passed: false,
+        note,
     }
 }

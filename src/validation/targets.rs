@@ -131,15 +131,19 @@ impl Targets {
     pub fn shipped() -> &'static Targets {
         static SHIPPED: OnceLock<Targets> = OnceLock::new();
         // The file is part of the binary; the test `shipped_targets_hold_every_check` parses it.
-        SHIPPED.get_or_init(|| Targets::parse(TARGETS_YAML).expect("the embedded targets.yaml parses"))
+        SHIPPED
+            .get_or_init(|| Targets::parse(TARGETS_YAML).expect("the embedded targets.yaml parses"))
     }
 
     /// The entry `id`.
     pub fn get(&self, id: &str) -> Result<&TargetEntry, TargetError> {
-        self.entries.iter().find(|e| e.id == id).ok_or_else(|| TargetError::Missing {
-            id: id.into(),
-            field: "id",
-        })
+        self.entries
+            .iter()
+            .find(|e| e.id == id)
+            .ok_or_else(|| TargetError::Missing {
+                id: id.into(),
+                field: "id",
+            })
     }
 
     /// The band of entry `id` (Hz).
@@ -163,8 +167,12 @@ impl Targets {
         Ok(OneDofTarget {
             f0_hz: value("natural_frequency_hz")?,
             zeta: value("damping_ratio")?,
-            f0_tolerance_hz: a.f0_tolerance_hz.ok_or_else(|| missing(id, "f0_tolerance_hz"))?,
-            zeta_tolerance: a.zeta_tolerance.ok_or_else(|| missing(id, "zeta_tolerance"))?,
+            f0_tolerance_hz: a
+                .f0_tolerance_hz
+                .ok_or_else(|| missing(id, "f0_tolerance_hz"))?,
+            zeta_tolerance: a
+                .zeta_tolerance
+                .ok_or_else(|| missing(id, "zeta_tolerance"))?,
             max_fit_rms: a.max_fit_rms.ok_or_else(|| missing(id, "max_fit_rms"))?,
         })
     }
@@ -172,12 +180,17 @@ impl Targets {
     /// The relative tolerance of entry `id` (ours).
     pub fn relative_tolerance(&self, id: &str) -> Result<f64, TargetError> {
         let e = self.get(id)?;
-        e.acceptance.relative_tolerance.ok_or_else(|| missing(id, "relative_tolerance"))
+        e.acceptance
+            .relative_tolerance
+            .ok_or_else(|| missing(id, "relative_tolerance"))
     }
 
     /// The postures of comparison `id` (ours).
     pub fn postures(&self, id: &str) -> Result<&PosturePair, TargetError> {
-        self.get(id)?.postures.as_ref().ok_or_else(|| missing(id, "postures"))
+        self.get(id)?
+            .postures
+            .as_ref()
+            .ok_or_else(|| missing(id, "postures"))
     }
 
     /// The magnitude-softening target (`magnitude_softening`).
@@ -185,9 +198,16 @@ impl Targets {
         let id = "magnitude_softening";
         let e = self.get(id)?;
         Ok(SofteningTarget {
-            magnitudes_rms: e.magnitudes_rms.ok_or_else(|| missing(id, "magnitudes_rms"))?,
-            frequencies_hz: e.frequencies_hz.ok_or_else(|| missing(id, "frequencies_hz"))?,
-            shift_hz: e.acceptance.shift_hz.ok_or_else(|| missing(id, "shift_hz"))?,
+            magnitudes_rms: e
+                .magnitudes_rms
+                .ok_or_else(|| missing(id, "magnitudes_rms"))?,
+            frequencies_hz: e
+                .frequencies_hz
+                .ok_or_else(|| missing(id, "frequencies_hz"))?,
+            shift_hz: e
+                .acceptance
+                .shift_hz
+                .ok_or_else(|| missing(id, "shift_hz"))?,
         })
     }
 }
@@ -219,6 +239,10 @@ mod tests {
         let t = Targets::parse("- id: am_principal_resonance\n  quantity: q\n").unwrap();
         let e = t.band_hz("am_principal_resonance").unwrap_err().to_string();
         assert!(e.contains("`band_hz`"), "{e}");
-        assert!(t.one_dof().unwrap_err().to_string().contains("am_normalised_1dof"));
+        assert!(t
+            .one_dof()
+            .unwrap_err()
+            .to_string()
+            .contains("am_normalised_1dof"));
     }
 }

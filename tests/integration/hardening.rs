@@ -82,7 +82,9 @@ fn scratch() -> tempfile::TempDir {
         .collect();
     write(dir.path(), RECORD, &format!("time_s,a\n{rows}"));
     let record = |name: &str, dt: f64, a: f64| {
-        let rows: String = (0..400).map(|i| format!("{},{a}\n", i as f64 * dt)).collect();
+        let rows: String = (0..400)
+            .map(|i| format!("{},{a}\n", i as f64 * dt))
+            .collect();
         write(dir.path(), name, &format!("time_s,a\n{rows}"));
     };
     record("slow.csv", 0.5, 1.0);
@@ -108,11 +110,19 @@ fn seatdyn(dir: &Path, args: &[&str]) -> Command {
 fn run_case(c: &Case) -> Result<(), String> {
     let dir = scratch();
     if c.args.contains(&"big.yaml") {
-        write(dir.path(), "big.yaml", &format!("# {}\n", "x".repeat(5 << 20)));
+        write(
+            dir.path(),
+            "big.yaml",
+            &format!("# {}\n", "x".repeat(5 << 20)),
+        );
     }
     let before = inputs(dir.path());
     let stdout = if c.name.starts_with("stdout") {
-        std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap().into()
+        std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap()
+            .into()
     } else {
         Stdio::null()
     };
@@ -166,7 +176,11 @@ fn a_closed_pipe_is_silent() {
     drop(child.stdout.take()); // the reader goes away before the first line
     let out = child.wait_with_output().unwrap();
     assert_eq!(out.status.code(), Some(141), "{out:?}");
-    assert!(out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }
 
 #[test]

@@ -6,9 +6,7 @@ use std::io::Write;
 use seatdyn::exposure::comfort::{
     comfort_reactions, vector_sum_rms, vector_sum_vdv, ComfortReaction,
 };
-use seatdyn::exposure::daily::{
-    a8, daily_vdv, vdv_for_duration, DailyAssessment, Exposure,
-};
+use seatdyn::exposure::daily::{a8, daily_vdv, vdv_for_duration, DailyAssessment, Exposure};
 use seatdyn::exposure::metrics::MetricsAccumulator;
 use seatdyn::exposure::third_octave::{band_centre_hz, ThirdOctaveAnalyser};
 use seatdyn::exposure::{
@@ -377,14 +375,16 @@ fn bad_records_are_errors_naming_the_line() {
     assert!(error_of("time_s,a\n0.0,1\n0.1,x\n0.2,3\n", "a")
         .contains(":3: column `a`: `x` is not a number"));
     assert!(error_of("time_s,a\n0.0,1\n0.1\n0.2,3\n", "a").contains(":3: 1 cells"));
-    assert!(
-        error_of("time_s,a\n0.0,1\n0.001,1\n0.002,1\n0.0015,1\n0.003,1\n", "a")
-            .contains(":5: time goes from")
-    );
-    assert!(
-        error_of("time_s,a\n0.0,1\n0.001,1\n0.002,1\n0.003,1\n0.005,1\n0.006,1\n", "a")
-            .contains(":6: time step")
-    );
+    assert!(error_of(
+        "time_s,a\n0.0,1\n0.001,1\n0.002,1\n0.0015,1\n0.003,1\n",
+        "a"
+    )
+    .contains(":5: time goes from"));
+    assert!(error_of(
+        "time_s,a\n0.0,1\n0.001,1\n0.002,1\n0.003,1\n0.005,1\n0.006,1\n",
+        "a"
+    )
+    .contains(":6: time step"));
 }
 
 #[test]

@@ -83,4 +83,3 @@ pub fn parse_param(model: &Model, text: &str) -> Result<Bounded, FitError> {
         hi,
     })
 }
-

@@ -183,7 +183,11 @@ impl FitProblem {
         self.evaluate_model(self.model_with(values), true)
     }
 
-    fn evaluate_model(&self, model: Model, all_features: bool) -> Result<Evaluation, EvaluationError> {
+    fn evaluate_model(
+        &self,
+        model: Model,
+        all_features: bool,
+    ) -> Result<Evaluation, EvaluationError> {
         let sys = System::new(model)?;
         let with_1dof = all_features || self.targets.iter().any(Target::needs_1dof);
         let features = features(&sys, &self.grid, with_1dof)?;
@@ -341,4 +345,3 @@ pub struct FitReport {
     /// Wall-clock time (s).
     pub seconds: f64,
 }
-

@@ -40,9 +40,12 @@ pub struct Target {
 
 /// The Fairley & Griffin (1989) 1-DoF target of targets.yaml: (f0, ζ).
 fn default_one_dof() -> Result<(f64, f64), FitError> {
-    let t = Targets::shipped()
-        .one_dof()
-        .map_err(|e| usage(e.to_string(), "the shipped targets.yaml is damaged: reinstall"))?;
+    let t = Targets::shipped().one_dof().map_err(|e| {
+        usage(
+            e.to_string(),
+            "the shipped targets.yaml is damaged: reinstall",
+        )
+    })?;
     Ok((t.f0_hz, t.zeta))
 }
 
@@ -157,4 +160,3 @@ impl Target {
         })
     }
 }
-

@@ -142,4 +142,3 @@ fn run_start(
         evaluations: evaluations.load(Ordering::Relaxed),
     })
 }
-
