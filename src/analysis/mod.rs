@@ -10,6 +10,7 @@ pub mod measured_frf;
 pub mod modes;
 pub mod rapier_engine;
 pub mod spectral;
+pub mod stability;
 pub mod trajectory;
 
 pub use frf::{frequency_response, Frf, FrfError, Method, Quantity, QuantityKind};

@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use anyhow::bail;
+use seatdyn::analysis::stability::check_stability;
 use seatdyn::analysis::{frequencies, frequency_response, linearise};
 use seatdyn::model::Model;
 use seatdyn::output::frf_csv::write_frf_csv;
@@ -74,6 +75,7 @@ pub fn run(args: &FrfArgs) -> anyhow::Result<()> {
         return measured(&sys, args, &freqs);
     }
     let lin = linearise(&sys);
+    check_stability(&sys.model, &lin)?;
     let frf = frequency_response(&sys.model, &lin, &freqs, &inputs, args.method.into())?;
     super::write_output(args.output.as_deref(), |w| write_frf_csv(&frf, w))
 }

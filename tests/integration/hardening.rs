@@ -62,6 +62,8 @@ fn cases() -> Vec<Case> {
         case("--vary a glob that matches nothing", &["validate", POSTURE, "--variants", "2", "--vary", "foo.*=±20", "--report", "mc"], 2, &["`foo.*` matches no parameter", "joints.lumbar.stiffness"]),
         case("--vary with two globs", &["validate", POSTURE, "--variants", "2", "--vary", "*.*=±20", "--report", "mc"], 2, &["`*.*` matches no parameter"]),
         case("--vary a joint that does not exist", &["validate", POSTURE, "--variants", "2", "--vary", "joints.elbow.stiffness=±20", "--report", "mc"], 2, &["elbow", "joints.lumbar.stiffness"]),
+        case("frf of an unstable posture", &["frf", "unstable.yaml"], 2, &["statically unstable", "lumbar", "hint: the springs"]),
+        case("modes of an unstable posture", &["modes", "unstable.yaml"], 2, &["statically unstable", "lumbar"]),
         case("an oversized posture", &["check", "big.yaml"], 2, &["files over 4 MB are refused"]),
         case("exposure of a 2 Hz record", &["exposure", "slow.csv", "--signal", "a:Wk"], 2, &["sampled at 2", "160 to 100000 Hz"]),
         case("exposure of a 1 MHz record", &["exposure", "fast.csv", "--signal", "a:Wk"], 2, &["sampled at 1", "160 to 100000 Hz"]),
@@ -87,6 +89,9 @@ fn scratch() -> tempfile::TempDir {
             .collect();
         write(dir.path(), name, &format!("time_s,a\n{rows}"));
     };
+    let unstable = read(EXAMPLE).replace("lumbar: { stiffness: 1.5e3", "lumbar: { stiffness: 1.0e-6");
+    assert_ne!(unstable, read(EXAMPLE), "the example's lumbar spring is where this test expects it");
+    write(dir.path(), "unstable.yaml", &unstable.replace("../models/", "models/"));
     record("slow.csv", 0.5, 1.0);
     record("fast.csv", 1e-6, 1.0);
     record("huge.csv", 1e-3, 1e300);
