@@ -18,6 +18,11 @@ fn err(spec: &str, reason: impl Into<String>) -> GridError {
     }
 }
 
+/// The lowest frequency of a grid (Hz): ten periods take ~3 h, far beyond any record.
+pub const MIN_HZ: f64 = 1e-3;
+/// The highest frequency of a grid (Hz): the lumped body model stops meaning anything far below this.
+pub const MAX_HZ: f64 = 1e4;
+
 fn number(spec: &str, s: &str) -> Result<f64, GridError> {
     let v: f64 = s
         .trim()
@@ -26,7 +31,13 @@ fn number(spec: &str, s: &str) -> Result<f64, GridError> {
     if !(v.is_finite() && v > 0.0) {
         return Err(err(
             spec,
-            format!("{v} Hz: frequencies must be positive and finite"),
+            format!("{v:e} Hz: frequencies must be positive and finite"),
+        ));
+    }
+    if !(MIN_HZ..=MAX_HZ).contains(&v) {
+        return Err(err(
+            spec,
+            format!("{v:e} Hz is outside {MIN_HZ:e} to {MAX_HZ:e} Hz, where the linear body model means something (whole-body vibration is 0.1 to 100 Hz)"),
         ));
     }
     Ok(v)

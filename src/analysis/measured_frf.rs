@@ -13,6 +13,10 @@ use super::trajectory::Trajectory;
 use crate::mechanics::System;
 use crate::model::Model;
 
+/// Bins whose input power is below this fraction of the band's strongest carry no estimate (10⁻⁶ is
+/// 60 dB down: far below a broadband laboratory signal, far above round-off between the lines of a sine).
+const MIN_RELATIVE_INPUT_POWER: f64 = 1e-6;
+
 /// How a laboratory-style FRF measurement is made: the run, and the H1 estimate from it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MeasureOptions {
@@ -116,8 +120,16 @@ pub fn estimate(
     }
     let segment = (segment_s * fs).round() as usize;
     let e = h1_estimate(&x, &raw, fs, segment)?;
+    let in_band = |k: &usize| (band.0..=band.1).contains(&e.frequencies_hz[*k]);
+    // H1 = Gxy/Gxx means nothing where the input has no power (a sine excites one bin): such bins are
+    // left out rather than reported as huge ratios of round-off.
+    let strongest = (0..e.frequencies_hz.len())
+        .filter(in_band)
+        .map(|k| e.input_power[k])
+        .fold(0.0, f64::max);
     let keep: Vec<usize> = (0..e.frequencies_hz.len())
-        .filter(|&k| e.frequencies_hz[k] >= band.0 && e.frequencies_hz[k] <= band.1)
+        .filter(in_band)
+        .filter(|&k| e.input_power[k] >= MIN_RELATIVE_INPUT_POWER * strongest)
         .collect();
     let (mut names, mut values, mut coherence) = (Vec::new(), Vec::new(), Vec::new());
     for q in &qs {

@@ -17,6 +17,8 @@ pub struct Estimate {
     pub coherence: Vec<Vec<f64>>,
     /// Number of averaged segments.
     pub segments: usize,
+    /// The input's averaged auto-spectrum at each frequency (unscaled: only its relative size matters).
+    pub input_power: Vec<f64>,
 }
 
 /// Why an estimate cannot be made.
@@ -126,6 +128,7 @@ pub fn h1_estimate(
         h1,
         coherence,
         segments,
+        input_power: sxx,
     })
 }
 

@@ -46,7 +46,7 @@ pub struct FrfArgs {
     #[arg(long, requires = "excitation")]
     pub nonlinear: bool,
     /// The excitation of a `--nonlinear` estimate (one input).
-    #[arg(long)]
+    #[arg(long, requires = "nonlinear")]
     pub excitation: Option<String>,
     /// Simulated time of a `--nonlinear` estimate (s).
     #[arg(long, default_value_t = 120.0)]
@@ -94,6 +94,9 @@ pub fn inputs(model: &Model, names: &[String]) -> anyhow::Result<Vec<usize>> {
     if names.is_empty() {
         return Ok((0..model.inputs.len()).collect());
     }
+    if let Some(n) = names.iter().enumerate().find_map(|(i, n)| names[..i].contains(n).then_some(n)) {
+        bail!("--input {n} is given twice\n  hint: name each input once");
+    }
     names
         .iter()
         .map(|n| match model.find_input(n) {
@@ -114,6 +117,13 @@ pub fn inputs(model: &Model, names: &[String]) -> anyhow::Result<Vec<usize>> {
 
 /// `--nonlinear`: simulate under the excitation and estimate H1 in the band of the frequency grid.
 fn measured(sys: &seatdyn::mechanics::System, args: &FrfArgs, freqs: &[f64]) -> anyhow::Result<()> {
+    anyhow::ensure!(
+        args.settle >= 0.0 && args.settle < args.duration && args.segment > 0.0,
+        "--settle {} s, --segment {} s, --duration {} s: the settling time must be at least 0 and shorter than the duration, and the segment positive",
+        args.settle,
+        args.segment,
+        args.duration
+    );
     use seatdyn::analysis::excitation::Excitations;
     use seatdyn::analysis::measured_frf::{measure, MeasureOptions};
     let spec = args.excitation.clone().unwrap_or_default();

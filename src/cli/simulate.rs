@@ -44,12 +44,13 @@ pub struct SimulateArgs {
     /// `--dt` is then the output interval and the largest step.
     #[arg(long)]
     pub adaptive: Option<f64>,
-    /// Numerical dissipation: spectral radius at infinity ρ∞ of the generalised-α method (1 = none).
-    #[arg(long, default_value_t = 0.9)]
-    pub rho_inf: f64,
-    /// Let unilateral contacts lift off, or keep them closed.
-    #[arg(long, value_enum, default_value_t = ContactArg::Unilateral)]
-    pub contact: ContactArg,
+    /// Numerical dissipation: spectral radius at infinity ρ∞ of the generalised-α method (1 = none;
+    /// default 0.9).
+    #[arg(long)]
+    pub rho_inf: Option<f64>,
+    /// Let unilateral contacts lift off (`unilateral`, the default), or keep them closed.
+    #[arg(long, value_enum)]
+    pub contact: Option<ContactArg>,
     /// The time integrator.
     #[arg(long, value_enum, default_value_t = Engine::Seatdyn)]
     pub engine: Engine,
@@ -100,17 +101,36 @@ pub fn run_simulation(
     args: &SimulateArgs,
 ) -> anyhow::Result<Trajectory> {
     let duration = args.duration.or(exc.natural_duration()).unwrap_or(10.0);
+    exc.check_nyquist(args.dt)?;
     let input = |t: f64, u: &mut [f64], ud: &mut [f64], udd: &mut [f64]| exc.at(t, u, ud, udd);
+    let defaults = SimulationOptions::default();
     let opts = SimulationOptions {
         duration,
         dt: args.dt,
         output_every: args.output_every,
-        rho_inf: args.rho_inf,
-        contact: args.contact.into(),
+        rho_inf: args.rho_inf.unwrap_or(defaults.rho_inf),
+        contact: args.contact.unwrap_or(ContactArg::Unilateral).into(),
         adaptive: args.adaptive,
-        ..Default::default()
+        ..defaults
     };
     if args.engine == Engine::Rapier {
+        // rapier has its own contact model and fixed substeps: options of seatdyn's integrator would be
+        // ignored, so they are refused.
+        let ignored: Vec<&str> = [
+            ("--contact", args.contact.is_some()),
+            ("--adaptive", args.adaptive.is_some()),
+            ("--rho-inf", args.rho_inf.is_some()),
+            ("--output-every", args.output_every != 1),
+        ]
+        .iter()
+        .filter(|(_, given)| *given)
+        .map(|(name, _)| *name)
+        .collect();
+        anyhow::ensure!(
+            ignored.is_empty(),
+            "--engine rapier does not take {}: they are options of seatdyn's own integrator\n  hint: leave them out, or use --engine seatdyn",
+            ignored.join(", ")
+        );
         return Ok(seatdyn::analysis::rapier_engine::simulate_rapier(
             sys, &input, duration, args.dt, 8,
         )?);

@@ -23,6 +23,16 @@ pub enum ExcitationError {
         /// The model's inputs (`channel:direction`, model order).
         valid: Vec<String>,
     },
+    /// The signal holds frequencies above the Nyquist frequency of the time step.
+    #[error("excitation `{spec}` reaches {frequency_hz} Hz, above the Nyquist frequency {} Hz of the time step {dt:e} s: it would alias\n  hint: use --dt {} or smaller (at least 10 steps per period of the highest frequency is better: --dt {})", 0.5 / dt, 0.5 / frequency_hz, 0.1 / frequency_hz)]
+    AboveNyquist {
+        /// The signal's spec.
+        spec: String,
+        /// Its highest frequency (Hz).
+        frequency_hz: f64,
+        /// The time step (s).
+        dt: f64,
+    },
     /// Two specs excite the same input.
     #[error("excitation `{spec}`: input `{input}` is already excited by `{previous}`\n  hint: give one --excitation per (channel, direction)")]
     DuplicateInput {

@@ -233,6 +233,17 @@ impl Signal {
         }
     }
 
+    /// The highest frequency the signal holds (Hz): a sine's, a sweep's end, a random band's upper edge;
+    /// `None` for a pulse or a record, whose content is not band-limited by construction.
+    pub fn highest_frequency_hz(&self) -> Option<f64> {
+        match &self.kind {
+            Kind::Sine(s) => Some(s.omega / (2.0 * std::f64::consts::PI)),
+            Kind::Sweep(s) => Some(s.f0.max(s.f1)),
+            Kind::Random { table, .. } => Some(table.hi),
+            Kind::Pulse(_) | Kind::File { .. } => None,
+        }
+    }
+
     /// The CSV file a measured (`file(...)`) signal was read from.
     pub fn file(&self) -> Option<&Path> {
         match &self.kind {
@@ -477,6 +488,25 @@ impl Excitations {
     /// The signal of each input (model.inputs order).
     pub fn signals(&self) -> &[Option<Signal>] {
         &self.signals
+    }
+
+    /// Refuses a signal whose content reaches above the Nyquist frequency 1/(2 dt) of a time step `dt`
+    /// (it would alias: the step would see another, lower frequency).
+    pub fn check_nyquist(&self, dt: f64) -> Result<(), ExcitationError> {
+        let nyquist = 0.5 / dt;
+        match self
+            .signals
+            .iter()
+            .flatten()
+            .find(|s| s.highest_frequency_hz().is_some_and(|f| f > nyquist))
+        {
+            Some(s) => Err(ExcitationError::AboveNyquist {
+                spec: s.spec().to_string(),
+                frequency_hz: s.highest_frequency_hz().unwrap_or(f64::NAN),
+                dt,
+            }),
+            None => Ok(()),
+        }
     }
 
     /// The CSV files the measured signals were read from.

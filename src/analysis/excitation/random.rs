@@ -122,6 +122,8 @@ pub(crate) struct RandomTable {
     nodes: Vec<[f64; 3]>,
     /// Number of sine components.
     pub components: usize,
+    /// The band's upper edge (Hz).
+    pub hi: f64,
 }
 
 impl RandomTable {
@@ -180,6 +182,7 @@ impl RandomTable {
             period,
             nodes,
             components: count,
+            hi,
         })
     }
 
