@@ -51,6 +51,9 @@ pub fn check_stability(model: &Model, lin: &LinearModel) -> Result<(), Unstable>
     Err(Unstable {
         posture: model.name.clone(),
         growth_rate: l.re,
-        dofs: involved.iter().map(|&i| model.dofs[i].name.clone()).collect(),
+        dofs: involved
+            .iter()
+            .map(|&i| model.dofs[i].name.clone())
+            .collect(),
     })
 }

@@ -94,7 +94,11 @@ pub fn inputs(model: &Model, names: &[String]) -> anyhow::Result<Vec<usize>> {
     if names.is_empty() {
         return Ok((0..model.inputs.len()).collect());
     }
-    if let Some(n) = names.iter().enumerate().find_map(|(i, n)| names[..i].contains(n).then_some(n)) {
+    if let Some(n) = names
+        .iter()
+        .enumerate()
+        .find_map(|(i, n)| names[..i].contains(n).then_some(n))
+    {
         bail!("--input {n} is given twice\n  hint: name each input once");
     }
     names

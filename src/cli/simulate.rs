@@ -3,9 +3,9 @@
 use std::path::{Path, PathBuf};
 
 use seatdyn::analysis::excitation::Excitations;
+use seatdyn::analysis::integrator::{simulate, SimulationOptions};
 use seatdyn::analysis::linearise;
 use seatdyn::analysis::stability::check_stability;
-use seatdyn::analysis::integrator::{simulate, SimulationOptions};
 use seatdyn::analysis::trajectory::Trajectory;
 use seatdyn::mechanics::System;
 use seatdyn::output::guard::ReadFiles;
@@ -80,7 +80,9 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         .map(PathBuf::as_path);
     super::refuse_inputs(&read, outputs)?;
     if let Err(e) = check_stability(&sys.model, &linearise(&sys)) {
-        eprintln!("warning: {e}\n  (the simulation runs, but the body will move away from the posture)");
+        eprintln!(
+            "warning: {e}\n  (the simulation runs, but the body will move away from the posture)"
+        );
     }
     let traj = run_simulation(&sys, &exc, args)?;
     super::write_output(args.output.as_deref(), |w| {

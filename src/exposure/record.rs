@@ -158,11 +158,23 @@ impl RecordReader {
         self.columns = self
             .buffer
             .trim_end()
+            .trim_start_matches('\u{feff}') // the byte-order mark of a spreadsheet's UTF-8 export
             .split(',')
             .map(|c| c.trim().trim_matches('"').to_string())
             .collect();
         let known = self.columns.join(", ");
         let find = |name: &str| self.columns.iter().position(|c| c == name);
+        let named = |name: &str| self.columns.iter().filter(|c| *c == name).count();
+        if let Some(dup) = std::iter::once(TIME_COLUMN)
+            .chain(wanted.iter().copied())
+            .find(|w| named(w) > 1)
+        {
+            return Err(self.error(
+                self.line,
+                format!("the header names column `{dup}` more than once"),
+                "give each column a distinct name",
+            ));
+        }
         self.time_index = find(TIME_COLUMN).ok_or_else(|| {
             self.error(
                 self.line,

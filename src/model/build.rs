@@ -205,6 +205,11 @@ pub(super) fn build(
         file.gravity.unwrap_or(STANDARD_GRAVITY),
         Quantity::Acceleration,
     )?;
+    if file.name.trim().is_empty() {
+        return Err(posture
+            .err("name", "the posture's `name` is empty")
+            .hint("name the posture (e.g. `name: normal-backrest-20`): reports and batches tell postures apart by it"));
+    }
     if gravity < 0.0 {
         return Err(posture
             .err("gravity", "gravity must be ≥ 0 (it acts along −z)")

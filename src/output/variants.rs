@@ -20,6 +20,31 @@ pub struct ShardPlan {
     pub plan: Plan,
     /// This shard.
     pub shard: Shard,
+    /// FNV-1a digests of the shard's two CSV files as written, so that `seatdyn merge` refuses a file
+    /// edited or cut afterwards (absent in shards of older versions: then only the rows are checked).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub digests: Option<Digests>,
+}
+
+/// FNV-1a (64 bit, hex) of a shard's files.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Digests {
+    /// Of `variants-K-of-N.csv`.
+    pub variants: String,
+    /// Of `parameters-K-of-N.csv`.
+    pub parameters: String,
+}
+
+/// FNV-1a (64 bit) of `bytes`, as 16 hex digits: a digest against accidents and edits, not an attacker.
+fn fnv1a(bytes: &[u8]) -> String {
+    let h = bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+        (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01b3)
+    });
+    format!("{h:016x}")
+}
+
+fn digest_of(path: &Path) -> Result<String, BatchError> {
+    Ok(fnv1a(&std::fs::read(path).map_err(io(path))?))
 }
 
 /// Errors reading or merging batch files.
@@ -98,14 +123,21 @@ pub fn write(
         Ok(())
     })?;
     match shard {
-        Some(s) => put(format!("plan{sfx}.json"), &|w| {
-            let sp = ShardPlan {
-                plan: plan.clone(),
-                shard: s,
+        Some(s) => {
+            let digests = Digests {
+                variants: digest_of(&dir.join(format!("variants{sfx}.csv")))?,
+                parameters: digest_of(&dir.join(format!("parameters{sfx}.csv")))?,
             };
-            serde_json::to_writer_pretty(&mut *w, &sp)?;
-            writeln!(w)
-        })?,
+            put(format!("plan{sfx}.json"), &|w| {
+                let sp = ShardPlan {
+                    plan: plan.clone(),
+                    shard: s,
+                    digests: Some(digests.clone()),
+                };
+                serde_json::to_writer_pretty(&mut *w, &sp)?;
+                writeln!(w)
+            })?
+        }
         None => {
             put("plan.json".into(), &|w| {
                 serde_json::to_writer_pretty(&mut *w, plan)?;
@@ -251,6 +283,20 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Vec<PathBuf>, BatchError> {
         let expected: Vec<usize> = sp.shard.indices(sp.plan.variants).collect();
         complete(&cpath, sp.shard, c.iter().map(|r| r.variant), &expected)?;
         complete(&ppath, sp.shard, p.iter().map(|r| r.variant), &expected)?;
+        // What the rows cannot show (an edited value, a duplicated row) the digest does.
+        if let Some(d) = &sp.digests {
+            for (file, want) in [(&cpath, &d.variants), (&ppath, &d.parameters)] {
+                if &digest_of(file)? != want {
+                    return Err(BatchError::Mismatch(format!(
+                        "{} is not the file its shard wrote (its digest differs from {}'s): it was edited or cut afterwards; rerun array task {k} (`--shard {k}/{n}`)",
+                        file.display(),
+                        path.display(),
+                        k = sp.shard.k,
+                        n = sp.shard.n
+                    )));
+                }
+            }
+        }
         checks.extend(c);
         params.extend(p);
     }

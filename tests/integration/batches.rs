@@ -211,3 +211,40 @@ fn a_shard_cut_short_is_refused() {
         "nothing is written"
     );
 }
+
+#[test]
+fn merge_refuses_shards_edited_after_they_were_written() {
+    let models = vec![model(EXAMPLE)];
+    let p = plan(6, &["joints.*.stiffness=±20"]);
+    let tmp = tempfile::tempdir().unwrap();
+    let parts = write_shards(&models, &p, 2, tmp.path());
+    let file = parts[1].join("variants-2-of-2.csv");
+    let original = std::fs::read_to_string(&file).unwrap();
+    let lines: Vec<&str> = original.lines().collect();
+    // Row 1 is a variant's first applicable check: its measured value becomes NaN.
+    let mut nan: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
+    let mut f: Vec<&str> = lines[1].split(',').collect();
+    f[3] = "NaN";
+    nan[1] = f.join(",");
+    let edits = [
+        ("a NaN in an applicable row", nan.join("\n") + "\n"),
+        ("a duplicated row", format!("{original}{}\n", lines[1])),
+        ("a deleted row", lines[..lines.len() - 1].join("\n") + "\n"),
+        (
+            "a file cut at a line end mid-variant",
+            lines[..3].join("\n") + "\n",
+        ),
+    ];
+    for (what, text) in edits {
+        std::fs::write(&file, text).unwrap();
+        let e = variants::merge(&parts, &tmp.path().join("merged"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("variants-2-of-2.csv") && e.contains("rerun array task 2 (`--shard 2/2`)"),
+            "{what}: {e}"
+        );
+    }
+    std::fs::write(&file, original).unwrap();
+    variants::merge(&parts, &tmp.path().join("merged")).unwrap();
+}

@@ -71,6 +71,9 @@ fn cases() -> Vec<Case> {
         case("frf --excitation without --nonlinear", &["frf", POSTURE, "--excitation", "seat:z=sine(freq=4,accel=1)"], 2, &["--nonlinear"]),
         case("frf --settle below zero", &["frf", POSTURE, "--nonlinear", "--excitation", "seat:z=random(band=0.5:20,rms=1,seed=1)", "--settle=-1"], 2, &["settling time must be at least 0"]),
         case("frf the same input twice", &["frf", POSTURE, "--input", "seat:z", "--input", "seat:z"], 2, &["--input seat:z is given twice"]),
+        case("a posture with an empty name", &["check", "nameless.yaml"], 2, &["nameless.yaml:", "`name` is empty"]),
+        case("a record that names its column twice", &["simulate", POSTURE, "--excitation", "seat:z=file(path=twice.csv,column=a)"], 2, &["twice.csv", "`a` more than once"]),
+        case("exposure of a record that names its column twice", &["exposure", "twice.csv", "--signal", "a:Wk"], 2, &["`a` more than once"]),
         case("an oversized posture", &["check", "big.yaml"], 2, &["files over 4 MB are refused"]),
         case("exposure of a 2 Hz record", &["exposure", "slow.csv", "--signal", "a:Wk"], 2, &["sampled at 2", "160 to 100000 Hz"]),
         case("exposure of a 1 MHz record", &["exposure", "fast.csv", "--signal", "a:Wk"], 2, &["sampled at 1", "160 to 100000 Hz"]),
@@ -96,9 +99,31 @@ fn scratch() -> tempfile::TempDir {
             .collect();
         write(dir.path(), name, &format!("time_s,a\n{rows}"));
     };
-    let unstable = read(EXAMPLE).replace("lumbar: { stiffness: 1.5e3", "lumbar: { stiffness: 1.0e-6");
-    assert_ne!(unstable, read(EXAMPLE), "the example's lumbar spring is where this test expects it");
-    write(dir.path(), "unstable.yaml", &unstable.replace("../models/", "models/"));
+    let unstable =
+        read(EXAMPLE).replace("lumbar: { stiffness: 1.5e3", "lumbar: { stiffness: 1.0e-6");
+    assert_ne!(
+        unstable,
+        read(EXAMPLE),
+        "the example's lumbar spring is where this test expects it"
+    );
+    write(
+        dir.path(),
+        "unstable.yaml",
+        &unstable.replace("../models/", "models/"),
+    );
+    write(
+        dir.path(),
+        "nameless.yaml",
+        &unstable
+            .replace("lumbar: { stiffness: 1.0e-6", "lumbar: { stiffness: 1.5e3")
+            .replace("name: example-upright", "name: \"\""),
+    );
+    write(
+        dir.path(),
+        "twice.csv",
+        "time_s,a,a\n0,0,0\n0.001,1,1\n0.002,0,0\n",
+    );
+    write(dir.path(), "bom.csv", &format!("\u{feff}time_s,a\n{rows}"));
     record("slow.csv", 0.5, 1.0);
     record("fast.csv", 1e-6, 1.0);
     record("huge.csv", 1e-3, 1e300);
@@ -175,6 +200,29 @@ fn hostile_commands_get_clear_errors_and_lose_no_file() {
         cases().len(),
         failures.join("\n")
     );
+}
+
+#[test]
+fn a_byte_order_mark_is_read_as_the_spreadsheet_meant() {
+    let dir = scratch();
+    for args in [
+        &["exposure", "bom.csv", "--signal", "a:Wk"][..],
+        &[
+            "simulate",
+            POSTURE,
+            "--excitation",
+            "seat:z=file(path=bom.csv,column=a)",
+            "--duration",
+            "0.5",
+        ],
+    ] {
+        let out = seatdyn(dir.path(), args).output().unwrap();
+        assert!(
+            out.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
 }
 
 #[test]

@@ -15,6 +15,8 @@ pub(crate) fn read_csv(
 ) -> Result<(Vec<f64>, Vec<f64>), RecordError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| (None, format!("cannot read the record: {e}"), None))?;
+    // A spreadsheet's UTF-8 export may start with a byte-order mark; it is not part of the first name.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
     let mut header: Option<(usize, usize, usize)> = None; // (time index, column index, fields)
     let (mut ts, mut xs) = (Vec::new(), Vec::new());
     for (i, line) in text.lines().enumerate() {
@@ -30,6 +32,16 @@ pub(crate) fn read_csv(
         let Some((ti, ci, nf)) = header else {
             let find = |name: &str| fields.iter().position(|f| *f == name);
             let columns = format!("its columns are {}", fields.join(", "));
+            if let Some(dup) = [time, column]
+                .iter()
+                .find(|n| fields.iter().filter(|f| *f == *n).count() > 1)
+            {
+                return Err((
+                    Some(lineno),
+                    format!("the header names column `{dup}` more than once"),
+                    Some("give each column a distinct name".into()),
+                ));
+            }
             let ti = find(time).ok_or_else(|| {
                 (
                     Some(lineno),
