@@ -28,10 +28,19 @@ use seatdyn::mechanics::System;
 use seatdyn::model::Model;
 use seatdyn::output::guard::ReadFiles;
 
-/// Loads, validates and prepares (equilibrium) the posture at `path`.
+/// Loads, validates and prepares (equilibrium) the posture at `path`; warns of springs stretched beyond
+/// what a body can (a far too soft spring carrying weight under `preload: hold`).
 pub fn load_system(path: &Path) -> anyhow::Result<System> {
     let model = Model::load(path)?;
-    System::new(model).with_context(|| format!("{}: no static equilibrium", path.display()))
+    let sys =
+        System::new(model).with_context(|| format!("{}: no static equilibrium", path.display()))?;
+    for (spring, d, unit) in sys.implausible_deflections() {
+        eprintln!(
+            "warning: {}: spring `{spring}` is deflected {d:.3e} {unit} at the equilibrium, beyond any body (its stiffness is far too low for the load it carries)",
+            path.display()
+        );
+    }
+    Ok(sys)
 }
 
 /// The error of a failed write to stdout.

@@ -12,6 +12,12 @@ use super::{spring_law, MechanicsError};
 use crate::model::{CouplingEnd, Model, Preload};
 use crate::planar::to_array;
 
+/// The largest plausible spring deflection of a seated body (m): tissue compresses centimetres; a metre
+/// is already beyond any body.
+pub const MAX_PLAUSIBLE_DEFLECTION_M: f64 = 1.0;
+/// The largest plausible joint-spring rotation (rad): half a turn.
+pub const MAX_PLAUSIBLE_DEFLECTION_RAD: f64 = std::f64::consts::PI;
+
 /// Newton iterations allowed for `preload: free`.
 const MAX_NEWTON: usize = 100;
 
@@ -164,6 +170,46 @@ impl System {
             .iter()
             .flat_map(|c| [c.normal, c.shear]);
         joints.chain(couplings).collect()
+    }
+
+    /// The springs whose deflection at the equilibrium is beyond what a body can stretch: more than
+    /// [`MAX_PLAUSIBLE_DEFLECTION_M`] for a translation or [`MAX_PLAUSIBLE_DEFLECTION_RAD`] for a rotation.
+    /// Under `preload: hold` a spring far too soft for its share of the weight gets such a pre-stretch (a
+    /// 1e-6 N/m contact carrying 700 N is stretched 7e8 m): the linear model is then exact for a body
+    /// that cannot exist. Returns (spring, deflection, unit).
+    pub fn implausible_deflections(&self) -> Vec<(String, f64, &'static str)> {
+        let model = &self.model;
+        let q = &self.equilibrium;
+        let joints = model
+            .joint_springs
+            .iter()
+            .zip(&self.joint_rest)
+            .map(|(s, rest)| {
+                let dof = &model.dofs[s.dof];
+                (dof.name.clone(), q[s.dof] - rest, dof.is_angle())
+            });
+        let eval = self.static_evaluation(q);
+        let couplings = model
+            .couplings
+            .iter()
+            .zip(&eval.couplings)
+            .flat_map(|(c, st)| {
+                [
+                    (format!("{}.normal", c.name), st.normal_deflection, false),
+                    (format!("{}.shear", c.name), st.shear_deflection, false),
+                ]
+            });
+        joints
+            .chain(couplings)
+            .filter_map(|(name, d, rotation)| {
+                let (limit, unit) = if rotation {
+                    (MAX_PLAUSIBLE_DEFLECTION_RAD, "rad")
+                } else {
+                    (MAX_PLAUSIBLE_DEFLECTION_M, "m")
+                };
+                (d.abs() > limit).then_some((name, d, unit))
+            })
+            .collect()
     }
 
     /// `preload: hold`. The body, springs relaxed in the posture, would sag by Δ under gravity; solving

@@ -4,7 +4,7 @@
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 
-use super::error::{name_list, LoadError};
+use super::error::{name_list, shown, LoadError};
 use super::posture::{DirectionSpec, PostureFile, PreloadSpec, SpringSpec, SCHEMA_VERSION};
 use super::urdf::{UrdfJointKind, UrdfTree};
 use super::yaml_index::YamlIndex;
@@ -64,8 +64,11 @@ impl Posture<'_> {
 
     fn spring(&self, key: &str, s: &SpringSpec) -> Result<Spring, LoadError> {
         let bad = |k: &str, v: f64, what: &str, hint: &str| {
-            self.err(&format!("{key}.{k}"), format!("`{key}`: {k} {v} {what}"))
-                .hint(hint.to_string())
+            self.err(
+                &format!("{key}.{k}"),
+                format!("`{key}`: {k} {} {what}", shown(v)),
+            )
+            .hint(hint.to_string())
         };
         let units = "N/m for translation, N·m/rad for rotation; remove the block for no spring";
         if !(s.damping.is_finite() && s.damping >= 0.0 && s.damping <= MAX_SPRING) {

@@ -75,3 +75,14 @@ pub fn name_list<'a>(names: impl IntoIterator<Item = &'a str>) -> String {
         v.join(", ")
     }
 }
+
+/// A number for a message: as written when short, in scientific notation when its positional form would
+/// spell out dozens of digits (1e308 is not printed with 309).
+pub fn shown(v: f64) -> String {
+    let positional = v.to_string();
+    if positional.len() <= 12 {
+        positional
+    } else {
+        format!("{v:e}")
+    }
+}

@@ -143,6 +143,31 @@ fn seatdyn(dir: &Path, args: &[&str]) -> Command {
     c
 }
 
+#[test]
+fn a_preload_beyond_any_body_is_warned_of() {
+    let dir = scratch();
+    // Every coupling at 1e-6 N/m: under `preload: hold` each is pre-stretched by ~1e8 m.
+    let mut soft = read(EXAMPLE).replace("../models/", "models/");
+    for k in ["4.29e4", "2.0e4", "1.0e4", "1.0e5", "5.0e4"] {
+        soft = soft.replace(&format!("{{ stiffness: {k}"), "{ stiffness: 1.0e-6");
+    }
+    write(dir.path(), "soft.yaml", &soft);
+    let out = seatdyn(dir.path(), &["check", "soft.yaml"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("warning: soft.yaml: spring `") && err.contains("beyond any body"),
+        "{err}"
+    );
+    let out = seatdyn(dir.path(), &["check", POSTURE]).output().unwrap();
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
 /// Runs a row; the stdout of `check` goes to /dev/full, every other stdout is discarded.
 fn run_case(c: &Case) -> Result<(), String> {
     let dir = scratch();
