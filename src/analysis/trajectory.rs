@@ -69,3 +69,16 @@ pub fn signal_values(sample: &Sample, out: &mut Vec<f64>) {
     out.extend_from_slice(&sample.q);
     out.extend_from_slice(&sample.udd);
 }
+
+impl Trajectory {
+    /// The first time at which no coupling presses on the body (every normal force zero: the body has
+    /// left the seat, the backrest and the floor and flies), if that happens.
+    pub fn first_free_flight(&self) -> Option<f64> {
+        self.samples
+            .iter()
+            .find(|s| {
+                !s.coupling_forces.is_empty() && s.coupling_forces.iter().all(|f| f[0] == 0.0)
+            })
+            .map(|s| s.t)
+    }
+}

@@ -85,6 +85,11 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         );
     }
     let traj = run_simulation(&sys, &exc, args)?;
+    if let Some(t) = traj.first_free_flight() {
+        eprintln!(
+            "warning: at t = {t:.4} s the body lost contact with every support (it left the seat: the excitation exceeds what gravity holds down)"
+        );
+    }
     super::write_output(args.output.as_deref(), |w| {
         write_trajectory_csv(&sys.model, &traj, w)
     })?;

@@ -74,6 +74,7 @@ fn cases() -> Vec<Case> {
         case("a posture with an empty name", &["check", "nameless.yaml"], 2, &["nameless.yaml:", "`name` is empty"]),
         case("a record that names its column twice", &["simulate", POSTURE, "--excitation", "seat:z=file(path=twice.csv,column=a)"], 2, &["twice.csv", "`a` more than once"]),
         case("exposure of a record that names its column twice", &["exposure", "twice.csv", "--signal", "a:Wk"], 2, &["`a` more than once"]),
+        case("simulate that throws the body off the seat", &["simulate", POSTURE, "--excitation", "seat:z=sine(freq=4,accel=20)", "--duration", "0.5"], 0, &["lost contact with every support"]),
         case("an oversized posture", &["check", "big.yaml"], 2, &["files over 4 MB are refused"]),
         case("exposure of a 2 Hz record", &["exposure", "slow.csv", "--signal", "a:Wk"], 2, &["sampled at 2", "160 to 100000 Hz"]),
         case("exposure of a 1 MHz record", &["exposure", "fast.csv", "--signal", "a:Wk"], 2, &["sampled at 1", "160 to 100000 Hz"]),
