@@ -120,8 +120,8 @@ pub enum VaryError {
     Parameter {
         /// The posture.
         posture: String,
-        /// The error, with the valid paths.
-        source: parameters::ParameterError,
+        /// The error, with the valid paths (boxed: it is large and rare).
+        source: Box<parameters::ParameterError>,
     },
     /// A `--vary` pattern that matches no parameter of any posture, or has more than one `*`.
     #[error("--vary `{pattern}` matches no parameter of {postures}\n  hint: one `*` globs a run of characters; the parameters are: {valid}")]
@@ -170,7 +170,7 @@ pub fn resolve(model: &Model, vary: &[Vary]) -> Result<Vec<(Parameter, f64, f64)
             // A plain path must exist in every posture; `find` gives the error with the valid paths.
             Parameter::find(model, &v.path).map_err(|source| VaryError::Parameter {
                 posture: model.name.clone(),
-                source,
+                source: Box::new(source),
             })?;
         }
         for p in hits {

@@ -1066,12 +1066,15 @@ enum File {
     Urdf,
 }
 
+/// Makes a row's (posture, URDF) texts from the base pair's, or says why it cannot.
+type CustomEdit = fn(&str, &str) -> Result<(String, String), String>;
+
 /// How a row makes its input from the base pair.
 enum Edit {
     /// The first `from` in the row's file replaced by `to`.
     Replace(&'static str, String),
     /// Any other change: (posture, URDF) to (posture, URDF).
-    Custom(fn(&str, &str) -> Result<(String, String), String>),
+    Custom(CustomEdit),
 }
 
 /// The 1-based line the rejection must point at.

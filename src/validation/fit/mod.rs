@@ -86,8 +86,8 @@ pub enum EvaluationError {
     Dataset {
         /// The dataset.
         path: PathBuf,
-        /// Why.
-        source: CompareError,
+        /// Why (boxed: it is large and rare).
+        source: Box<CompareError>,
     },
     /// A target's feature is undefined (NaN) for this model.
     #[error("a target's feature is not defined for this model (no `head` sensor?)")]

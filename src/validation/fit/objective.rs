@@ -151,7 +151,7 @@ impl Target {
                 let frf = frf.ok_or(EvaluationError::NoDatasetFrf)?;
                 let dataset = |source| EvaluationError::Dataset {
                     path: d.path.clone(),
-                    source,
+                    source: Box::new(source),
                 };
                 let curve = ModelCurve::for_dataset(frf, d).map_err(dataset)?;
                 let m = compare(d, &curve).map_err(dataset)?;
