@@ -71,6 +71,9 @@ pub enum SimulationError {
         /// Residual left (N).
         residual: f64,
     },
+    /// The samples could not be handed on (the output file could not be written).
+    #[error("{0}")]
+    Output(String),
     /// The error control needed more steps than any sane run takes.
     #[error("the error control needed more than {steps} steps by t = {t:.6} s (tolerance {tolerance:e} m): the tolerance is too tight for this body; loosen --adaptive (1e-6 m is ample for vibration)")]
     TooManySteps {
@@ -143,6 +146,27 @@ pub fn simulate(
     opts: &SimulationOptions,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Trajectory, SimulationError> {
+    let steps = (opts.duration / opts.dt).round() as usize;
+    let mut traj = Trajectory {
+        samples: Vec::with_capacity((steps / opts.output_every.max(1) + 1).min(1 << 24)),
+    };
+    simulate_streaming(sys, input, opts, progress, &mut |s| {
+        traj.samples.push(s);
+        Ok(())
+    })?;
+    Ok(traj)
+}
+
+/// The same, handing each output sample to `sink` as it is made instead of keeping it: memory stays
+/// constant however long the run (an 8 h record at 1 kHz is 28.8 million samples). A `sink` error stops
+/// the run and is returned.
+pub fn simulate_streaming(
+    sys: &System,
+    input: InputFn,
+    opts: &SimulationOptions,
+    progress: &mut dyn FnMut(f64),
+    sink: &mut dyn FnMut(Sample) -> Result<(), SimulationError>,
+) -> Result<(), SimulationError> {
     check(opts)?;
     let n = sys.model.ndof();
     let m = sys.model.inputs.len();
@@ -166,23 +190,19 @@ pub fn simulate(
     };
     st.initial_acceleration()?;
     let steps = (opts.duration / opts.dt).round() as usize;
-    let mut traj = Trajectory {
-        samples: Vec::with_capacity(steps / opts.output_every + 1),
-    };
-    traj.samples.push(st.sample(0.0, true));
+    sink(st.sample(0.0, true))?;
     if let Some(tol) = opts.adaptive {
-        adaptive(&mut st, &mut traj, tol, steps, progress)?;
-        return Ok(traj);
+        return adaptive(&mut st, sink, tol, steps, progress);
     }
     for k in 1..=steps {
         let t = k as f64 * opts.dt;
         st.advance(t, opts.dt)?;
         if k % opts.output_every == 0 {
-            traj.samples.push(st.sample(t, false));
+            sink(st.sample(t, false))?;
             progress(t);
         }
     }
-    Ok(traj)
+    Ok(())
 }
 
 /// How many times a step whose Newton iterations fail is halved before the run stops (h/256).
@@ -202,7 +222,7 @@ pub const MIN_ADAPTIVE_TOLERANCE: f64 = 1e-12;
 /// `tol` is redone smaller; the next step grows or shrinks by the usual (1/err)^(1/3) rule.
 fn adaptive(
     st: &mut Stepper,
-    traj: &mut Trajectory,
+    sink: &mut dyn FnMut(Sample) -> Result<(), SimulationError>,
     tol: f64,
     outputs: usize,
     progress: &mut dyn FnMut(f64),
@@ -238,7 +258,7 @@ fn adaptive(
             h = (h_try * (0.9 * err.max(1e-12).powf(-1.0 / 3.0)).min(2.0)).min(dt_out);
         }
         t = t_out;
-        traj.samples.push(st.sample(t, false));
+        sink(st.sample(t, false))?;
         progress(t);
     }
     Ok(())

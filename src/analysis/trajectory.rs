@@ -70,15 +70,20 @@ pub fn signal_values(sample: &Sample, out: &mut Vec<f64>) {
     out.extend_from_slice(&sample.udd);
 }
 
+impl Sample {
+    /// Whether no coupling presses on the body (every normal force zero: the body has left the seat, the
+    /// backrest and the floor and flies).
+    pub fn is_free_flight(&self) -> bool {
+        !self.coupling_forces.is_empty() && self.coupling_forces.iter().all(|f| f[0] == 0.0)
+    }
+}
+
 impl Trajectory {
-    /// The first time at which no coupling presses on the body (every normal force zero: the body has
-    /// left the seat, the backrest and the floor and flies), if that happens.
+    /// The first time at which the body flies free ([`Sample::is_free_flight`]), if it does.
     pub fn first_free_flight(&self) -> Option<f64> {
         self.samples
             .iter()
-            .find(|s| {
-                !s.coupling_forces.is_empty() && s.coupling_forces.iter().all(|f| f[0] == 0.0)
-            })
+            .find(|s| s.is_free_flight())
             .map(|s| s.t)
     }
 }

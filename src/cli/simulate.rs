@@ -3,13 +3,13 @@
 use std::path::{Path, PathBuf};
 
 use seatdyn::analysis::excitation::Excitations;
-use seatdyn::analysis::integrator::{simulate, SimulationOptions};
+use seatdyn::analysis::integrator::{simulate_streaming, SimulationError, SimulationOptions};
 use seatdyn::analysis::linearise;
 use seatdyn::analysis::stability::check_stability;
-use seatdyn::analysis::trajectory::Trajectory;
+use seatdyn::analysis::trajectory::{Sample, Trajectory};
 use seatdyn::mechanics::System;
 use seatdyn::output::guard::ReadFiles;
-use seatdyn::output::trajectory_csv::write_trajectory_csv;
+use seatdyn::output::trajectory_csv::TrajectoryCsv;
 
 use super::choices::{ContactArg, Engine};
 
@@ -84,29 +84,61 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
             "warning: {e}\n  (the simulation runs, but the body will move away from the posture)"
         );
     }
-    let traj = run_simulation(&sys, &exc, args)?;
-    if let Some(t) = traj.first_free_flight() {
+    // The CSV is written as the samples are made, so memory stays constant however long the run; only
+    // a recording, which needs every sample, keeps them.
+    let mut kept = Trajectory {
+        samples: Vec::new(),
+    };
+    let mut flight = None;
+    let mut failed = None;
+    super::write_output(args.output.as_deref(), |w| {
+        let mut csv = TrajectoryCsv::start(&sys.model, w)?;
+        let mut write_error = None;
+        let result = run_simulation(&sys, &exc, args, &mut |s: Sample| {
+            if flight.is_none() && s.is_free_flight() {
+                flight = Some(s.t);
+            }
+            csv.row(&s).map_err(|e| {
+                let stop = SimulationError::Output(e.to_string());
+                write_error = Some(e);
+                stop
+            })?;
+            if record.is_some() {
+                kept.samples.push(s);
+            }
+            Ok(())
+        });
+        match (result, write_error) {
+            (_, Some(e)) => Err(e),
+            (Err(e), None) => {
+                failed = Some(e);
+                Err(std::io::Error::other("the simulation stopped"))
+            }
+            (Ok(()), None) => Ok(()),
+        }
+    })
+    .map_err(|e| failed.take().unwrap_or(e))?;
+    if let Some(t) = flight {
         eprintln!(
             "warning: at t = {t:.4} s the body lost contact with every support (it left the seat: the excitation exceeds what gravity holds down)"
         );
     }
-    super::write_output(args.output.as_deref(), |w| {
-        write_trajectory_csv(&sys.model, &traj, w)
-    })?;
     if let Some(path) = &record {
         super::write_recording(path, |p| {
-            seatdyn::output::recording::record_trajectory(&sys, &traj, p, &sys.model.name)
+            seatdyn::output::recording::record_trajectory(&sys, &kept, p, &sys.model.name)
         })?;
     }
     Ok(())
 }
 
-/// Parses the excitations and integrates, with a progress bar on long runs.
+/// Integrates under the excitations, handing each output sample to `sink`, with a progress bar on long
+/// runs.
 pub fn run_simulation(
     sys: &System,
     exc: &Excitations,
     args: &SimulateArgs,
-) -> anyhow::Result<Trajectory> {
+    sink: &mut dyn FnMut(Sample) -> Result<(), SimulationError>,
+) -> anyhow::Result<()> {
     let duration = args.duration.or(exc.natural_duration()).unwrap_or(10.0);
     exc.check_nyquist(args.dt)?;
     let input = |t: f64, u: &mut [f64], ud: &mut [f64], udd: &mut [f64]| exc.at(t, u, ud, udd);
@@ -121,33 +153,40 @@ pub fn run_simulation(
         ..defaults
     };
     if args.engine == Engine::Rapier {
-        // rapier has its own contact model and fixed substeps: options of seatdyn's integrator would be
-        // ignored, so they are refused.
-        let ignored: Vec<&str> = [
-            ("--contact", args.contact.is_some()),
-            ("--adaptive", args.adaptive.is_some()),
-            ("--rho-inf", args.rho_inf.is_some()),
-            ("--output-every", args.output_every != 1),
-        ]
-        .iter()
-        .filter(|(_, given)| *given)
-        .map(|(name, _)| *name)
-        .collect();
-        anyhow::ensure!(
-            ignored.is_empty(),
-            "--engine rapier does not take {}: they are options of seatdyn's own integrator\n  hint: leave them out, or use --engine seatdyn",
-            ignored.join(", ")
-        );
-        return Ok(seatdyn::analysis::rapier_engine::simulate_rapier(
-            sys, &input, duration, args.dt, 8,
-        )?);
+        refuse_integrator_options(args)?;
+        let traj =
+            seatdyn::analysis::rapier_engine::simulate_rapier(sys, &input, duration, args.dt, 8)?;
+        for s in traj.samples {
+            sink(s)?;
+        }
+        return Ok(());
     }
     let bar = super::progress_bar(duration);
-    let traj = simulate(sys, &input, &opts, &mut |t| {
-        bar.set_position((t * 1000.0) as u64)
-    })?;
+    let mut progress = |t: f64| bar.set_position((t * 1000.0) as u64);
+    simulate_streaming(sys, &input, &opts, &mut progress, sink)?;
     bar.finish_and_clear();
-    Ok(traj)
+    Ok(())
+}
+
+/// rapier has its own contact model and fixed substeps: options of seatdyn's integrator would be
+/// ignored, so they are refused.
+fn refuse_integrator_options(args: &SimulateArgs) -> anyhow::Result<()> {
+    let ignored: Vec<&str> = [
+        ("--contact", args.contact.is_some()),
+        ("--adaptive", args.adaptive.is_some()),
+        ("--rho-inf", args.rho_inf.is_some()),
+        ("--output-every", args.output_every != 1),
+    ]
+    .iter()
+    .filter(|(_, given)| *given)
+    .map(|(name, _)| *name)
+    .collect();
+    anyhow::ensure!(
+        ignored.is_empty(),
+        "--engine rapier does not take {}: they are options of seatdyn's own integrator\n  hint: leave them out, or use --engine seatdyn",
+        ignored.join(", ")
+    );
+    Ok(())
 }
 
 /// Where `--record PATH` is written: a bare file name goes into `recordings/` (created when missing), a

@@ -40,42 +40,49 @@ impl std::fmt::Display for Num {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         use std::io::Write as _;
         let x = self.0;
-        if !x.is_finite() || x == 0.0 {
-            return write!(f, "{x}");
-        }
-        // Format the scientific form once, on the stack, and count what the positional form would take:
-        // the shortest round-trip digits are the same in both.
-        let mut buf = [0u8; 32];
+        // Format the positional form once, on the stack, and count what the scientific form would take:
+        // the shortest round-trip digits are the same in both, so only the rare value whose scientific
+        // form is shorter (tiny, huge or a round integer) is formatted a second time.
+        let mut buf = [0u8; 400];
         let mut cursor = std::io::Cursor::new(&mut buf[..]);
-        if write!(cursor, "{x:e}").is_err() {
+        if !x.is_finite() || write!(cursor, "{x}").is_err() {
             return write!(f, "{x}");
         }
         let len = cursor.position() as usize;
-        let sci = std::str::from_utf8(&buf[..len]).map_err(|_| std::fmt::Error)?;
-        let Some((mantissa, exp)) = sci.split_once('e') else {
-            return write!(f, "{x}");
-        };
-        let digits = mantissa.bytes().filter(u8::is_ascii_digit).count() as i64;
-        let exp: i64 = exp.parse().map_err(|_| std::fmt::Error)?;
-        let sign = i64::from(x < 0.0);
-        let positional = sign
-            + if exp >= 0 {
-                // Integer digits, then a point and the fraction when there are digits left over.
-                if digits > exp + 1 {
-                    digits + 1
-                } else {
-                    exp + 1
-                }
-            } else {
-                // "0." then the leading zeros and the digits.
-                2 + (-exp - 1) + digits
-            };
-        if (sci.len() as i64) < positional {
-            f.write_str(sci)
+        let positional = std::str::from_utf8(&buf[..len]).map_err(|_| std::fmt::Error)?;
+        if scientific_len(positional) < positional.len() {
+            write!(f, "{x:e}")
         } else {
-            write!(f, "{x}")
+            f.write_str(positional)
         }
     }
+}
+
+/// The length of Rust's `{:e}` form of the number whose shortest positional form is `p` (`-0.00123`,
+/// `1200`, `3.5`): the same significant digits, one before the point, then `e` and the exponent.
+fn scientific_len(p: &str) -> usize {
+    let (sign, body) = match p.strip_prefix('-') {
+        Some(b) => (1, b),
+        None => (0, p),
+    };
+    let (int, frac) = body.split_once('.').unwrap_or((body, ""));
+    let (digits, exponent) = if int.trim_start_matches('0').is_empty() {
+        // 0.000ddd: the exponent counts the zeros after the point.
+        let zeros = frac.len() - frac.trim_start_matches('0').len();
+        (frac.len() - zeros, -(zeros as i64) - 1)
+    } else {
+        let int = int.trim_start_matches('0');
+        let significant = if frac.is_empty() {
+            int.trim_end_matches('0').len()
+        } else {
+            int.len() + frac.len()
+        };
+        (significant.max(1), int.len() as i64 - 1)
+    };
+    let point = usize::from(digits > 1);
+    let exponent_len =
+        usize::from(exponent < 0) + exponent.unsigned_abs().max(1).ilog10() as usize + 1;
+    sign + digits + point + 1 + exponent_len
 }
 
 #[cfg(test)]

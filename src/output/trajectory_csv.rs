@@ -1,31 +1,55 @@
 //! Simulation tables: `time_s` then one column per signal, named like the FRF quantities
 //! (`a_<sensor>_<x|z|pitch>`, `F_<support>_<x|z>`, `q_<joint>`, `u_<channel>_<dir>`; DESIGN.md).
+//! Numbers are in their shortest exact form ([`Num`]). A table can be written whole
+//! ([`write_trajectory_csv`]) or row by row as a simulation makes its samples ([`TrajectoryCsv`]), so a
+//! long run needs no memory for its samples.
 
 use std::io::{self, Write};
 
 use super::table::Num;
-use crate::analysis::trajectory::{signal_names, signal_values, Trajectory};
+use crate::analysis::trajectory::{signal_names, signal_values, Sample, Trajectory};
 use crate::model::Model;
 
-/// Writes a trajectory as CSV (numbers in their shortest exact form, [`Num`]).
+/// Writes a whole trajectory as CSV.
 pub fn write_trajectory_csv(
     model: &Model,
     traj: &Trajectory,
     out: &mut dyn Write,
 ) -> io::Result<()> {
-    write!(out, "time_s")?;
-    for name in signal_names(model) {
-        write!(out, ",{name}")?;
-    }
-    writeln!(out)?;
-    let mut row = Vec::new();
+    let mut csv = TrajectoryCsv::start(model, out)?;
     for s in &traj.samples {
-        signal_values(s, &mut row);
-        write!(out, "{}", Num(s.t))?;
-        for v in &row {
-            write!(out, ",{}", Num(*v))?;
-        }
-        writeln!(out)?;
+        csv.row(s)?;
     }
     Ok(())
+}
+
+/// A simulation table being written: the header on [`TrajectoryCsv::start`], then one line per sample.
+pub struct TrajectoryCsv<'a> {
+    out: &'a mut dyn Write,
+    values: Vec<f64>,
+}
+
+impl<'a> TrajectoryCsv<'a> {
+    /// Writes the header of `model`'s table to `out`.
+    pub fn start(model: &Model, out: &'a mut dyn Write) -> io::Result<Self> {
+        write!(out, "time_s")?;
+        for name in signal_names(model) {
+            write!(out, ",{name}")?;
+        }
+        writeln!(out)?;
+        Ok(TrajectoryCsv {
+            out,
+            values: Vec::new(),
+        })
+    }
+
+    /// Writes the line of one sample.
+    pub fn row(&mut self, s: &Sample) -> io::Result<()> {
+        signal_values(s, &mut self.values);
+        write!(self.out, "{}", Num(s.t))?;
+        for v in &self.values {
+            write!(self.out, ",{}", Num(*v))?;
+        }
+        writeln!(self.out)
+    }
 }
