@@ -473,19 +473,9 @@ fn cross_axis_am_reported(c: &CheckInput) -> Result<CheckResult, TargetError> {
     Ok(r)
 }
 
-/// Every check on every posture: the single-posture checks, then the comparisons across postures
-/// (reported as not applicable when the postures they need are missing) and magnitude softening (not
-/// applicable to a linear model).
-pub fn validate_postures(systems: &[&System]) -> Vec<CheckResult> {
-    let mut out: Vec<CheckResult> = systems.iter().flat_map(|s| validate_posture(s)).collect();
-    out.extend(cross_posture_checks(&out));
-    out.push(super::softening::softening_check(systems));
-    out
-}
-
 /// The comparisons across postures, from the single-posture results `single` (reported as not applicable
 /// when the postures they need are missing). Magnitude softening needs a time simulation: see
-/// [`super::softening::softening_check`].
+/// `validation::softening::softening_check`.
 pub fn cross_posture_checks(single: &[CheckResult]) -> Vec<CheckResult> {
     CROSS_POSTURE_CHECKS
         .iter()

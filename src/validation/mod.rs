@@ -17,3 +17,16 @@ pub mod peak;
 pub mod sensitivity;
 pub mod softening;
 pub mod targets;
+
+use crate::mechanics::System;
+use checks::{cross_posture_checks, validate_posture, CheckResult};
+
+/// Every check on every posture: the single-posture checks, then the comparisons across postures
+/// (reported as not applicable when the postures they need are missing) and magnitude softening (not
+/// applicable to a linear model).
+pub fn validate_postures(systems: &[&System]) -> Vec<CheckResult> {
+    let mut out: Vec<CheckResult> = systems.iter().flat_map(|s| validate_posture(s)).collect();
+    out.extend(cross_posture_checks(&out));
+    out.push(softening::softening_check(systems));
+    out
+}
