@@ -211,11 +211,24 @@ fn log_tick(v: &f64) -> String {
 
 type PlotResult<T> = Result<T, Box<dyn std::error::Error>>;
 
+/// A figure plotters could not draw.
+#[derive(Debug, Clone, thiserror::Error)]
+#[error("cannot draw `{title}`: {message}")]
+pub struct DrawError {
+    /// The figure's title.
+    pub title: String,
+    /// plotters' message.
+    pub message: String,
+}
+
 /// Renders `fig` to an SVG document.
-pub fn render_svg(fig: &Figure) -> Result<String, String> {
+pub fn render_svg(fig: &Figure) -> Result<String, DrawError> {
     let mut svg = String::new();
     let height = PANEL_HEIGHT * fig.panels.len().max(1) as u32 + 40;
-    draw(fig, &mut svg, height).map_err(|e| format!("cannot draw `{}`: {e}", fig.title))?;
+    draw(fig, &mut svg, height).map_err(|e| DrawError {
+        title: fig.title.clone(),
+        message: e.to_string(),
+    })?;
     Ok(svg)
 }
 
