@@ -495,33 +495,7 @@ pub fn record_modes(
         .sort_by_key(|p| std::cmp::Reverse(p.series.len()));
 
     let mut props = ViewProperties::default();
-    let shape_view = props.view(
-        Spatial3DView::new("mode shape (seen from the right, −y)").with_origin("/world"),
-        &[("EyeControls3D", &scene.side_camera())],
-    );
-    let blueprint = Blueprint::new(
-        Horizontal::new([
-            Vertical::new([
-                shape_view,
-                TextDocumentView::new("current mode")
-                    .with_origin("/modes/current")
-                    .into(),
-            ])
-            .with_row_shares([5.0, 1.0])
-            .into(),
-            Vertical::new([
-                StateTimelineView::new("modes (one segment per mode)")
-                    .with_origin("/modes/timeline")
-                    .into(),
-                Tabs::new(plots.plots.iter().map(|p| p.view(&mut props, 360.0))).into(),
-                TextDocumentView::new("modes").with_origin("/info").into(),
-            ])
-            .with_row_shares([1.0, 3.0, 3.0])
-            .into(),
-        ])
-        .with_column_shares([3.0, 2.0]),
-    );
-    let blueprint = with_panels(blueprint, FRAME);
+    let blueprint = modes_blueprint(&scene, &plots, &mut props);
 
     let name = format!("{} modes", model.name);
     write_atomically(path, (MODES_APP_ID, &name), &blueprint, &props, |rec| {
@@ -569,35 +543,82 @@ pub fn record_modes(
         }
         rec.reset_time();
 
-        let mut info = String::new();
-        let _ = writeln!(info, "# {name}\n");
-        let _ = writeln!(info, "Posture **{}**: {}\n", model.name, model.description);
-        let _ = writeln!(
-            info,
-            "Each mode is shown for {cycles} cycle(s) of {frames_per_cycle} frames (`{FRAME}` timeline: \
-             {per_mode} frames per mode, one segment per mode in the modes timeline above; `{SIM_TIME}`: the \
-             modes one after another in physical time), q = q_eq + {scale}·Re(shape·e^(jωt)).\n"
-        );
-        info.push_str("| mode | frequency (Hz) | damping ratio | undamped (Hz) | frames |\n");
-        info.push_str("|---:|---:|---:|---:|---|\n");
-        for (k, m) in modes.iter().enumerate() {
-            let _ = writeln!(
-                info,
-                "| {} | {:.3} | {:.3} | {:.3} | {}–{} |",
-                k + 1,
-                m.frequency_hz,
-                m.damping_ratio,
-                m.undamped_frequency_hz,
-                k * per_mode,
-                (k + 1) * per_mode - 1
-            );
-        }
-        info.push('\n');
-        info.push_str(&plots.dropped_note());
-        info.push_str(&scene.legend(true));
+        let layout = (cycles, frames_per_cycle, scale);
+        let info = modes_info(&name, model, modes, layout, &plots, &scene);
         rec.log_static("info", &TextDocument::from_markdown(info))?;
         Ok(())
     })
+}
+
+/// The modes recording's layout: the mode shape from the side with the current mode's text under it;
+/// the mode segments, the coordinate plots and the mode table beside it.
+fn modes_blueprint(scene: &Scene, plots: &Plots, props: &mut ViewProperties) -> Blueprint {
+    let shape_view = props.view(
+        Spatial3DView::new("mode shape (seen from the right, −y)").with_origin("/world"),
+        &[("EyeControls3D", &scene.side_camera())],
+    );
+    let blueprint = Blueprint::new(
+        Horizontal::new([
+            Vertical::new([
+                shape_view,
+                TextDocumentView::new("current mode")
+                    .with_origin("/modes/current")
+                    .into(),
+            ])
+            .with_row_shares([5.0, 1.0])
+            .into(),
+            Vertical::new([
+                StateTimelineView::new("modes (one segment per mode)")
+                    .with_origin("/modes/timeline")
+                    .into(),
+                Tabs::new(plots.plots.iter().map(|p| p.view(props, 360.0))).into(),
+                TextDocumentView::new("modes").with_origin("/info").into(),
+            ])
+            .with_row_shares([1.0, 3.0, 3.0])
+            .into(),
+        ])
+        .with_column_shares([3.0, 2.0]),
+    );
+    with_panels(blueprint, FRAME)
+}
+
+/// The modes recording's table: what is animated and how, and every mode with its frame range.
+fn modes_info(
+    name: &str,
+    model: &Model,
+    modes: &[Mode],
+    (cycles, frames_per_cycle, scale): (usize, usize, f64),
+    plots: &Plots,
+    scene: &Scene,
+) -> String {
+    let per_mode = cycles * frames_per_cycle;
+    let mut info = String::new();
+    let _ = writeln!(info, "# {name}\n");
+    let _ = writeln!(info, "Posture **{}**: {}\n", model.name, model.description);
+    let _ = writeln!(
+        info,
+        "Each mode is shown for {cycles} cycle(s) of {frames_per_cycle} frames (`{FRAME}` timeline: \
+         {per_mode} frames per mode, one segment per mode in the modes timeline above; `{SIM_TIME}`: the \
+         modes one after another in physical time), q = q_eq + {scale}·Re(shape·e^(jωt)).\n"
+    );
+    info.push_str("| mode | frequency (Hz) | damping ratio | undamped (Hz) | frames |\n");
+    info.push_str("|---:|---:|---:|---:|---|\n");
+    for (k, m) in modes.iter().enumerate() {
+        let _ = writeln!(
+            info,
+            "| {} | {:.3} | {:.3} | {:.3} | {}–{} |",
+            k + 1,
+            m.frequency_hz,
+            m.damping_ratio,
+            m.undamped_frequency_hz,
+            k * per_mode,
+            (k + 1) * per_mode - 1
+        );
+    }
+    info.push('\n');
+    info.push_str(&plots.dropped_note());
+    info.push_str(&scene.legend(true));
+    info
 }
 
 /// How one coupling is drawn at one instant.
