@@ -3,7 +3,6 @@
 use std::path::PathBuf;
 
 use seatdyn::model::Model;
-use seatdyn::output::atomic::same_file;
 use seatdyn::output::fitted_posture::write_fitted;
 use seatdyn::output::guard::ReadFiles;
 use seatdyn::validation::fit::{
@@ -65,18 +64,13 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
         .map(|t| Target::parse(t))
         .collect::<Result<Vec<_>, _>>()?;
     anyhow::ensure!(args.starts >= 1, "--starts must be at least 1");
-    // Refuse before minutes of fitting, not after.
-    anyhow::ensure!(
-        !same_file(&args.posture, &args.output),
-        "-o {} is the input posture\n  hint: write the fitted posture to a new file (the input is never overwritten)",
-        args.output.display()
-    );
     let mut read = ReadFiles::of_model(&model);
     for t in &targets {
         if let TargetKind::Dataset(d) = &t.kind {
             read.add_as(&d.path, "a dataset");
         }
     }
+    // Refused before minutes of fitting, not after.
     super::refuse_inputs(&read, [args.output.as_path()])?;
     let dir = match args.output.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,

@@ -96,14 +96,13 @@ pub fn progress_bar(duration_s: f64) -> indicatif::ProgressBar {
     bar
 }
 
-/// Writes a recording with `record` where [`simulate::recording_path`] puts it and says where it went. The
-/// library's errors name the file, so they are passed on as they are (said once).
+/// Writes a recording with `record` at `path` (already placed by [`simulate::recording_path`], before the
+/// run) and says where it went. The library's errors name the file, so they are passed on as they are.
 pub fn write_recording<E: std::error::Error + Send + Sync + 'static>(
     path: &Path,
     record: impl FnOnce(&Path) -> Result<(), E>,
 ) -> anyhow::Result<()> {
-    let path = simulate::recording_path(path)?;
-    record(&path)?;
+    record(path)?;
     eprintln!("recording written to {}", path.display());
     Ok(())
 }

@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::atomic::{resolve_links, same_file, Temporary};
+use super::atomic::{resolve_links, Temporary};
 use super::guard::{OverwritesInput, ReadFiles};
 use crate::model::parameters::{self, Edit};
 use crate::model::yaml_index::YamlIndex;
@@ -14,10 +14,7 @@ use crate::validation::fit::{EvaluationError, FitProblem, FitReport, Target};
 /// Why a fitted posture cannot be written, or does not reproduce the fit.
 #[derive(Debug, thiserror::Error)]
 pub enum FittedPostureError {
-    /// The output is the input posture.
-    #[error("-o {} is the input posture\n  hint: write the fitted posture to a new file (the input is never overwritten), e.g. `-o fitted.yaml`", .0.display())]
-    IsInput(PathBuf),
-    /// The output is another file the fit read (the URDF).
+    /// The output is a file the fit read (the posture or its URDF).
     #[error(transparent)]
     Overwrites(#[from] OverwritesInput),
     /// The input posture cannot be read.
@@ -254,10 +251,6 @@ pub fn write_fitted(
     command_line: &str,
     out: &Path,
 ) -> Result<(), FittedPostureError> {
-    let input = &problem.model.posture_file;
-    if same_file(input, out) {
-        return Err(FittedPostureError::IsInput(out.to_path_buf()));
-    }
     ReadFiles::of_model(&problem.model).check(out)?;
     let text = fitted_text(&problem.model, report, command_line, out)?;
     let target = resolve_links(out).map_err(|source| write_error(out, source))?;

@@ -82,11 +82,6 @@ impl ReadFiles {
             None => Ok(()),
         }
     }
-
-    /// Refuses every file under `dir` that is one of the files read (a report folder holding an input).
-    pub fn check_dir(&self, dir: &Path, names: &[&str]) -> Result<(), OverwritesInput> {
-        names.iter().try_for_each(|n| self.check(&dir.join(n)))
-    }
 }
 
 #[cfg(test)]

@@ -151,12 +151,10 @@ pub fn magnitude_softening(sys: &System, test: &SofteningTest) -> CheckResult {
         ),
         measured: f64::NAN,
         target: format!(
-            "{} (tolerance ours)",
-            target_text(&target)
-                + &format!(
-                    ", passes within {} to {} Hz",
-                    target.shift_hz[1], target.shift_hz[0]
-                )
+            "{}, passes within {} to {} Hz (tolerance ours)",
+            target_text(&target),
+            target.shift_hz[1],
+            target.shift_hz[0]
         ),
         applicable: true,
         passed: false,

@@ -131,10 +131,9 @@ fn an_output_that_is_the_input_is_refused() {
     // The same file, spelled differently.
     let same = dir.path().join("models/../postures/example-upright.yaml");
     let e = write_fitted(&problem, &report, "test", &same).unwrap_err();
-    assert!(matches!(e, FittedPostureError::IsInput(_)), "{e}");
+    assert!(matches!(e, FittedPostureError::Overwrites(_)), "{e}");
     assert!(
-        e.to_string()
-            .contains("hint: write the fitted posture to a new file"),
+        e.to_string().contains("is the posture of this command"),
         "{e}"
     );
     assert_eq!(read(&input), before);
@@ -279,7 +278,7 @@ fn the_command_refuses_to_overwrite_its_input_and_writes_a_new_posture() {
     };
     let o = run(&dir.path().join("postures/./example-upright.yaml"));
     assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("is the input posture"));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("is the posture of this command"));
     assert_eq!(read(&input), before);
     let out = dir.path().join("fitted.yaml");
     let o = run(&out);

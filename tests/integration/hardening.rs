@@ -75,6 +75,8 @@ fn cases() -> Vec<Case> {
         case("a record that names its column twice", &["simulate", POSTURE, "--excitation", "seat:z=file(path=twice.csv,column=a)"], 2, &["twice.csv", "`a` more than once"]),
         case("exposure of a record that names its column twice", &["exposure", "twice.csv", "--signal", "a:Wk"], 2, &["`a` more than once"]),
         case("simulate that throws the body off the seat", &["simulate", POSTURE, "--excitation", "seat:z=sine(freq=4,accel=20)", "--duration", "0.5"], 0, &["lost contact with every support"]),
+        case("exposure of a record that starts with a byte-order mark", &["exposure", "bom.csv", "--signal", "a:Wk"], 0, &[]),
+        case("a measured excitation that starts with a byte-order mark", &["simulate", POSTURE, "--excitation", "seat:z=file(path=bom.csv,column=a)", "--duration", "0.5"], 0, &[]),
         case("an oversized posture", &["check", "big.yaml"], 2, &["files over 4 MB are refused"]),
         case("exposure of a 2 Hz record", &["exposure", "slow.csv", "--signal", "a:Wk"], 2, &["sampled at 2", "160 to 100000 Hz"]),
         case("exposure of a 1 MHz record", &["exposure", "fast.csv", "--signal", "a:Wk"], 2, &["sampled at 1", "160 to 100000 Hz"]),
@@ -226,29 +228,6 @@ fn hostile_commands_get_clear_errors_and_lose_no_file() {
         cases().len(),
         failures.join("\n")
     );
-}
-
-#[test]
-fn a_byte_order_mark_is_read_as_the_spreadsheet_meant() {
-    let dir = scratch();
-    for args in [
-        &["exposure", "bom.csv", "--signal", "a:Wk"][..],
-        &[
-            "simulate",
-            POSTURE,
-            "--excitation",
-            "seat:z=file(path=bom.csv,column=a)",
-            "--duration",
-            "0.5",
-        ],
-    ] {
-        let out = seatdyn(dir.path(), args).output().unwrap();
-        assert!(
-            out.status.success(),
-            "{args:?}: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-    }
 }
 
 #[test]
