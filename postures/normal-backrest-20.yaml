@@ -44,14 +44,18 @@ couplings:
     a: { link: pelvis, point: [0.00000, 0.0, -0.09000] }
     b: { support: seat_pan }
     # normal: FITTED by `seatdyn fit` against am_normalised_1dof (Fairley & Griffin 1989: 1-DoF f0 5 Hz, zeta 0.475) and stht_peak_hz=5 (Boileau & Rakheja 1998) on normal-no-backrest, all other values as below (command in models/README.md), from the start value of Wei & Griffin (1998) J Sound Vib 212:855 (42.9 kN/m, 721 N s/m); shear ASSUMED
-    normal: { stiffness: 51480.8, damping: 2388.91 }
+    # normal: standard-linear-solid chain with a slip damper in `series` (see models/tools/occupant.py); ASSUMED start values
+    # pitch: buttock pressure distribution (Winkler patch k L^2/12), ASSUMED start value
+    normal: { stiffness: 51480.8, damping: 2388.91, series: { stiffness: 80000, damping: 25000, slip_force: 50 } }
     shear:  { stiffness: 20000, damping: 400 }
+    pitch:  { stiffness: 300, damping: 10 }
     unilateral: true
   - name: thigh
     a: { link: thighs, point: [0.23221, 0.0, -0.09000] }
     b: { support: seat_pan }
     # ASSUMED equal to the ischial start value (same tissue range); shear ASSUMED
-    normal: { stiffness: 42900, damping: 721 }
+    # normal: standard-linear-solid chain with a slip damper in `series` (see models/tools/occupant.py); ASSUMED start values
+    normal: { stiffness: 42900, damping: 721, series: { stiffness: 80000, damping: 25000, slip_force: 50 } }
     shear:  { stiffness: 10000, damping: 200 }
     unilateral: true
   - name: feet
@@ -65,15 +69,17 @@ couplings:
     a: { link: abdomen, point: [-0.11000, 0.0, 0.10775] }
     b: { support: backrest }
     # ASSUMED (back tissue on a rigid backrest; no offline source)
+    # shear: back tissue in series with a viscous slip interface (no static share)
     normal: { stiffness: 20000, damping: 400 }
-    shear:  { stiffness: 5000, damping: 100, preload: false }
+    shear:  { stiffness: 5000, damping: 100, series: { stiffness: 0, damping: 1000 } }
     unilateral: true
   - name: thoracic_back
     a: { link: thorax, point: [-0.11000, 0.0, 0.08535] }
     b: { support: backrest }
     # ASSUMED equal to lumbar_back
+    # shear: back tissue in series with a viscous slip interface (no static share)
     normal: { stiffness: 20000, damping: 400 }
-    shear:  { stiffness: 5000, damping: 100, preload: false }
+    shear:  { stiffness: 5000, damping: 100, series: { stiffness: 0, damping: 1000 } }
     unilateral: true
   - name: hands_lap
     a: { link: forearms, point: [0.00000, 0.0, -0.33700] }

@@ -51,6 +51,8 @@ pub trait Real:
     fn value(self) -> f64;
     /// Sine and cosine.
     fn sin_cos(self) -> (Self, Self);
+    /// Hyperbolic tangent.
+    fn tanh(self) -> Self;
 }
 
 impl Real for f64 {
@@ -62,6 +64,9 @@ impl Real for f64 {
     }
     fn sin_cos(self) -> (Self, Self) {
         f64::sin_cos(self)
+    }
+    fn tanh(self) -> Self {
+        f64::tanh(self)
     }
 }
 

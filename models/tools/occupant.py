@@ -231,6 +231,40 @@ CONTACTS = {
     "hands_wheel": ((2.0e4, 2.0e2), (2.0e4, 2.0e2), "ASSUMED (a light grip on the wheel rim)"),
 }
 
+# The contacts' laws beyond a linear spring-damper (posture YAML `series`, `pitch`): each names what it models.
+#  * ischial, thigh: buttock and thigh tissue as a standard-linear-solid chain, the element itself (k1, c1) in
+#    series with a spring ks parallel to a slip damper (c_s, slip force F: f = F tanh(c_s v / F)). At small
+#    amplitude the slip damper sticks, the chain is k1 (and the linear model is this limit); once its force
+#    reaches F it slips and the chain softens towards k1 ks / (k1 + ks): the softening of the seated resonance
+#    with magnitude (Fairley & Griffin 1989: about 6 Hz at 0.25 m/s2 to 4 Hz at 2.0 m/s2). Statically ks
+#    carries the load (the slip damper carries none).
+#  * ischial pitch: the buttock pressure distribution resists pelvis rotation (a Winkler patch of length L and
+#    total stiffness k gives k L^2 / 12: 20-150 kN/m over 0.1-0.4 m gives about 20-2000 N m/rad).
+#  * backrest shear: back tissue (the element) in series with a viscous slip interface (stiffness 0): it
+#    sticks at the body's resonances and creeps under a steady load, so it carries no static share of the
+#    weight, as a friction contact on a vertical backrest does (Wang et al. 2004: 57.5 kg at 0.25 Hz with a
+#    vertical backrest against 56.4 kg without), and passes little force at 0.5 Hz.
+SLS_NOTE = ("normal: standard-linear-solid chain with a slip damper in `series` (see models/tools/occupant.py); "
+            "ASSUMED start values")
+CONTACT_LAWS = {
+    "ischial": dict(normal_series=(8.0e4, 2.5e4, 50.0), pitch=(3.0e2, 10.0),
+                    notes=[SLS_NOTE, "pitch: buttock pressure distribution (Winkler patch k L^2/12), ASSUMED start value"]),
+    "thigh": dict(normal_series=(8.0e4, 2.5e4, 50.0), notes=[SLS_NOTE]),
+    "lumbar_back": dict(shear_series=(0.0, 1.0e3, None),
+                        notes=["shear: back tissue in series with a viscous slip interface (no static share)"]),
+    "thoracic_back": dict(shear_series=(0.0, 1.0e3, None),
+                          notes=["shear: back tissue in series with a viscous slip interface (no static share)"]),
+}
+
+
+def series_text(series):
+    if series is None:
+        return ""
+    k, c, f = series
+    slip = "" if f is None else f", slip_force: {fmt(f)}"
+    return f", series: {{ stiffness: {fmt(k)}, damping: {fmt(c)}{slip} }}"
+
+
 # --- Postures ---------------------------------------------------------------------------------------------------
 # Segment orientations in the seat frame, degrees, positive = pitched forward (trunk segments from vertical, thighs
 # from horizontal, shanks from vertical). The no-backrest postures follow the qualitative descriptions of
@@ -416,6 +450,7 @@ def posture(name, p, seg, g, s_l, urdf_rel, viscera_mass):
     L.append("couplings:")
     for cname, lk, pt, target, uni in contacts:
         (kn, cn), (ks, cs), note = CONTACTS[cname]
+        extra = CONTACT_LAWS.get(cname, {})
         L.append(f"  - name: {cname}")
         L.append(f"    a: {{ link: {lk}, point: [{pt[0]:.5f}, 0.0, {pt[1]:.5f}] }}")
         if target.startswith("link:"):
@@ -423,14 +458,13 @@ def posture(name, p, seg, g, s_l, urdf_rel, viscera_mass):
         else:
             L.append(f"    b: {{ support: {target} }}")
         L.append(f"    # {note}")
-        L.append(f"    normal: {{ stiffness: {fmt(kn)}, damping: {fmt(cn)} }}")
-        if target == "backrest":
-            # The back meets the backrest after the body has settled on the seat: its shear (friction-like)
-            # spring takes no share of the weight (otherwise a vertical backrest would hold ~80 N up by
-            # shear while pressing with ~13 N, a friction coefficient of 6).
-            L.append(f"    shear:  {{ stiffness: {fmt(ks)}, damping: {fmt(cs)}, preload: false }}")
-        else:
-            L.append(f"    shear:  {{ stiffness: {fmt(ks)}, damping: {fmt(cs)} }}")
+        for why in extra.get("notes", []):
+            L.append(f"    # {why}")
+        L.append(f"    normal: {{ stiffness: {fmt(kn)}, damping: {fmt(cn)}{series_text(extra.get('normal_series'))} }}")
+        L.append(f"    shear:  {{ stiffness: {fmt(ks)}, damping: {fmt(cs)}{series_text(extra.get('shear_series'))} }}")
+        if "pitch" in extra:
+            kp, cp = extra["pitch"]
+            L.append(f"    pitch:  {{ stiffness: {fmt(kp)}, damping: {fmt(cp)} }}")
         L.append(f"    unilateral: {'true' if uni else 'false'}")
     L.append("inputs:")
     L.append("  seat: [z, x]")

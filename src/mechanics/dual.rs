@@ -54,6 +54,13 @@ impl Real for Dual {
             },
         )
     }
+    fn tanh(self) -> Self {
+        let t = self.re.tanh();
+        Dual {
+            re: t,
+            du: (1.0 - t * t) * self.du,
+        }
+    }
 }
 
 impl num_traits::Zero for Dual {

@@ -46,7 +46,7 @@ impl System {
         let (mut elastic, mut power) = (0.0, 0.0);
         for term in self.spring_terms(Coordinates { q, qd, qdd: &zero }, &e) {
             elastic += potential(&self.model, &term.spring, term.deflection);
-            power += term.spring.damping * term.rate * term.rate;
+            power += term.dissipation();
         }
         (
             Energy {

@@ -171,6 +171,7 @@ impl System {
                         deflection: t.deflection.re,
                         rate: t.rate.re,
                         rotation: t.rotation,
+                        slip_force: t.slip_force,
                     })
                     .collect();
             }

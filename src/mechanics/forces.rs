@@ -88,6 +88,20 @@ pub struct SpringTerm<T> {
     pub rate: T,
     /// A rotation (rad) rather than a translation (m).
     pub rotation: bool,
+    /// N: the damper's slip force, when it follows a slip law (series elements only).
+    pub slip_force: Option<f64>,
+}
+
+impl SpringTerm<f64> {
+    /// The power its damper dissipates (W, ≥ 0): c·v², or F·tanh(c·v/F)·v with a slip law.
+    pub fn dissipation(&self) -> f64 {
+        let v = self.rate;
+        let c = self.spring.damping;
+        match self.slip_force {
+            None => c * v * v,
+            Some(f) => f * (c * v / f).tanh() * v,
+        }
+    }
 }
 
 impl System {
@@ -109,6 +123,7 @@ impl System {
                 deflection: c.q[js.dof] - T::cst(*rest),
                 rate: c.qd[js.dof],
                 rotation: dof.is_angle(),
+                slip_force: None,
             });
         }
         for (ci, (spec, st)) in model.couplings.iter().zip(&eval.couplings).enumerate() {
@@ -136,6 +151,7 @@ impl System {
                     deflection: own,
                     rate: own_rate,
                     rotation: k == 2,
+                    slip_force: None,
                 });
                 if let Some(s) = series {
                     out.push(SpringTerm {
@@ -149,6 +165,7 @@ impl System {
                         deflection: st.series_deflection[k],
                         rate: st.series_rate[k],
                         rotation: false,
+                        slip_force: s.slip_force,
                     });
                 }
             }
@@ -181,7 +198,7 @@ impl<T: Real> Component<'_, T> {
                 let e1 = self.deflection - e2;
                 let f1 = elastic_force(model, self.spring, e1)
                     + T::cst(self.spring.damping) * (self.rate - rate2);
-                (f1, T::cst(s.stiffness) * e2 + T::cst(s.damping) * rate2, e2)
+                (f1, T::cst(s.stiffness) * e2 + s.damper_force(rate2), e2)
             }
         }
     }

@@ -958,7 +958,7 @@ impl<'a> Builder<'a> {
                     continue;
                 };
                 let skey = format!("{key}.{name}.series");
-                let (stiffness, damping) = self.series(&skey, &c.name, s, spring)?;
+                let (stiffness, damping, slip_force) = self.series(&skey, &c.name, s, spring)?;
                 dofs.push(Dof {
                     name: format!("{}.{name}.node", c.name),
                     kind: DofKind::Node {
@@ -969,6 +969,7 @@ impl<'a> Builder<'a> {
                 series[slot] = Some(Series {
                     stiffness,
                     damping,
+                    slip_force,
                     dof: dofs.len() - 1,
                 });
             }
@@ -986,25 +987,47 @@ impl<'a> Builder<'a> {
         Ok(out)
     }
 
-    /// Checks a `series:` block against its parent element `primary`: (stiffness, damping).
+    /// Checks a `series:` block against its parent element `primary`: (stiffness, damping, slip force).
+    /// `stiffness: 0` is a damper (or, with `slip_force`, a slider) in series: a Maxwell branch that
+    /// carries no static load.
     fn series(
         &self,
         key: &str,
         coupling: &str,
         s: &super::posture::SeriesSpec,
         primary: &Spring,
-    ) -> Result<(f64, f64), LoadError> {
+    ) -> Result<(f64, f64, Option<f64>), LoadError> {
         let p = self.p;
-        if !(s.stiffness.is_finite() && s.stiffness > 0.0 && s.stiffness <= MAX_SPRING) {
+        if !(s.stiffness.is_finite() && s.stiffness >= 0.0 && s.stiffness <= MAX_SPRING) {
             return Err(p
                 .err(
                     &format!("{key}.stiffness"),
                     format!(
-                        "`{key}`: stiffness {} must be finite and > 0 (at most {MAX_SPRING:e})",
+                        "`{key}`: stiffness {} must be finite and ≥ 0 (at most {MAX_SPRING:e})",
                         shown(s.stiffness)
                     ),
                 )
-                .hint("N/m; a cushion in series needs its own spring"));
+                .hint("N/m; 0 makes the series element a damper (a Maxwell branch), which then needs `damping`"));
+        }
+        if s.stiffness == 0.0 && s.damping == 0.0 {
+            return Err(p
+                .err(key, format!("`{key}`: neither stiffness nor damping: the element in series passes no force"))
+                .hint("give the series element a stiffness, a damping, or both"));
+        }
+        if let Some(f) = s.slip_force {
+            if !(f.is_finite() && f > 0.0 && f <= MAX_SPRING) {
+                return Err(p
+                    .err(
+                        &format!("{key}.slip_force"),
+                        format!("`{key}`: slip_force {} must be finite and > 0", shown(f)),
+                    )
+                    .hint("N: the force at which the series damper slips, f = F·tanh(c·v/F)"));
+            }
+            if s.damping == 0.0 {
+                return Err(p
+                    .err(&format!("{key}.slip_force"), format!("`{key}`: a slip law needs `damping` (its slope at zero rate)"))
+                    .hint("give the series block a damping c > 0: f = F·tanh(c·v/F)"));
+            }
         }
         if !(s.damping.is_finite() && s.damping >= 0.0 && s.damping <= MAX_SPRING) {
             return Err(p
@@ -1024,7 +1047,7 @@ impl<'a> Builder<'a> {
                 .err(key, format!("coupling `{coupling}`: neither the element nor its `series` partner has damping, so the massless node between them has no dynamics"))
                 .hint("give `damping` to the element or to its `series` block (an undamped pair in series is one spring of stiffness k1·k2/(k1+k2))"));
         }
-        Ok((s.stiffness, s.damping))
+        Ok((s.stiffness, s.damping, s.slip_force))
     }
 
     fn coupling_end(

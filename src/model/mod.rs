@@ -250,10 +250,23 @@ pub enum CouplingEnd {
 pub struct Series {
     /// N/m.
     pub stiffness: f64,
-    /// N·s/m.
+    /// N·s/m: the damper's slope at zero rate (its linearisation).
     pub damping: f64,
+    /// N: with a slip law the damper's force is F·tanh(c·v/F), viscous at small rates and bounded by ±F.
+    pub slip_force: Option<f64>,
     /// The node's coordinate: the series element's deflection.
     pub dof: usize,
+}
+
+impl Series {
+    /// The damper's force at rate `v` (N): c·v, or F·tanh(c·v/F) with a slip law. The slip law dissipates
+    /// at every rate (f·v ≥ 0) and its slope at v = 0 is c, so the linear model is its small-amplitude limit.
+    pub fn damper_force<T: crate::planar::Real>(&self, v: T) -> T {
+        match self.slip_force {
+            None => T::cst(self.damping) * v,
+            Some(f) => T::cst(f) * (T::cst(self.damping / f) * v).tanh(),
+        }
+    }
 }
 
 /// A spring–damper between a body point and a support or another body, acting along b's axes; with a

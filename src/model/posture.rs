@@ -104,6 +104,9 @@ pub struct SeriesSpec {
     /// N·s/m.
     #[serde(default)]
     pub damping: f64,
+    /// N: a slip (regularised Coulomb) law for the damper, f = F·tanh(c·v/F): viscous (c) at small rates,
+    /// saturating at ±F once the element slips. With `stiffness: 0` it is a Jenkins-like slider.
+    pub slip_force: Option<f64>,
 }
 
 fn yes() -> bool {
