@@ -39,7 +39,7 @@ fn masses_are_de_leva_scaled_to_the_body_files() {
         } else {
             (14, 73.0 * 1.00018 + 0.15)
         };
-        assert_eq!(sys.model.ndof(), dofs, "{name}");
+        assert_eq!(sys.model.body_dofs(), dofs, "{name}");
         assert!(
             (total_mass(&sys) - expected).abs() < 0.02,
             "{name}: {} kg, expected {expected}",
