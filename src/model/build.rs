@@ -1025,7 +1025,10 @@ impl<'a> Builder<'a> {
             }
             if s.damping == 0.0 {
                 return Err(p
-                    .err(&format!("{key}.slip_force"), format!("`{key}`: a slip law needs `damping` (its slope at zero rate)"))
+                    .err(
+                        &format!("{key}.slip_force"),
+                        format!("`{key}`: a slip law needs `damping` (its slope at zero rate)"),
+                    )
                     .hint("give the series block a damping c > 0: f = F·tanh(c·v/F)"));
             }
         }

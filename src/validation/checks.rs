@@ -309,10 +309,11 @@ pub type PostureCheck = fn(&CheckInput) -> Result<CheckResult, TargetError>;
 
 /// The single-posture checks by target id, in report order. `cross_axis_am_reported` is informational and
 /// has no entry in targets.yaml.
-pub const POSTURE_CHECKS: [(&str, PostureCheck); 5] = [
+pub const POSTURE_CHECKS: [(&str, PostureCheck); 6] = [
     ("am_principal_resonance", am_principal_resonance),
     ("stht_principal_resonance", stht_principal_resonance),
     ("static_apparent_mass", static_apparent_mass),
+    ("no_low_frequency_am_peak", no_low_frequency_am_peak),
     ("am_normalised_1dof", am_normalised_1dof),
     ("cross_axis_am_reported", cross_axis_am_reported),
 ];
@@ -439,6 +440,67 @@ fn static_apparent_mass(c: &CheckInput) -> Result<CheckResult, TargetError> {
     Ok(r)
 }
 
+/// No apparent-mass peak inside the target's low band: a seated body has no rigid-body-like rocking mode
+/// in its vertical apparent mass. A peak is a local maximum of |AM_seat_pan_z| (the first grid point counts:
+/// the AM then falls from the static mass) followed by a dip deeper than the target's `max_dip` share of
+/// it before |AM| climbs back; measured mean curves dip by a few per cent (targets.yaml).
+fn no_low_frequency_am_peak(c: &CheckInput) -> Result<CheckResult, TargetError> {
+    let id = "no_low_frequency_am_peak";
+    let band = c.targets.band_hz(id)?;
+    let tol = c.targets.relative_tolerance(id)?;
+    let mut r = result(
+        id,
+        c.posture,
+        "largest dip after a local maximum of |AM_seat_pan_z| in the band, share of the maximum",
+        f64::NAN,
+        &format!(
+            "no peak in {} (a dip of at most {:.0} %, ours)",
+            band_text(band),
+            100.0 * tol
+        ),
+    );
+    let Some(h) = c.seat_z("AM_seat_pan_z") else {
+        r.note = NO_SEAT_PAN.into();
+        return Ok(r);
+    };
+    let mag: Vec<f64> = h.iter().map(|z| z.norm()).collect();
+    let (dip, at) = deepest_dip(c.freqs, &mag, band);
+    r.measured = dip;
+    r.passed = dip <= tol;
+    r.note = match at {
+        Some(i) => format!(
+            "|AM| {:.2} kg at {:.2} Hz, then {:.1} % lower before rising",
+            mag[i],
+            c.freqs[i],
+            100.0 * dip
+        ),
+        None => format!("|AM| never falls in {}", band_text(band)),
+    };
+    Ok(r)
+}
+
+/// The deepest relative fall of `mag` after a local maximum at a frequency inside `band`, measured to the
+/// lowest value before `mag` regains the maximum (or the grid ends): (share, index of the maximum).
+fn deepest_dip(freqs: &[f64], mag: &[f64], band: [f64; 2]) -> (f64, Option<usize>) {
+    let mut best = (0.0, None);
+    for i in 0..mag.len().saturating_sub(1) {
+        let is_max = mag[i] > mag[i + 1] && (i == 0 || mag[i] >= mag[i - 1]);
+        if !is_max || !(band[0]..=band[1]).contains(&freqs[i]) {
+            continue;
+        }
+        let low = mag[i + 1..]
+            .iter()
+            .take_while(|&&m| m < mag[i])
+            .copied()
+            .fold(f64::INFINITY, f64::min);
+        let dip = 1.0 - low / mag[i];
+        if dip > best.0 {
+            best = (dip, Some(i));
+        }
+    }
+    best
+}
+
 fn am_normalised_1dof(c: &CheckInput) -> Result<CheckResult, TargetError> {
     let t = c.targets.one_dof()?;
     let mut r = result(
@@ -500,7 +562,11 @@ pub fn cross_posture_checks(single: &[CheckResult]) -> Vec<CheckResult> {
 
 /// The comparisons across postures, by target id: the AM resonance of the entry's `higher` posture
 /// exceeds that of its `lower` one.
-pub const CROSS_POSTURE_CHECKS: [&str; 2] = ["backrest_raises_resonance", "erect_raises_resonance"];
+pub const CROSS_POSTURE_CHECKS: [&str; 3] = [
+    "backrest_raises_resonance",
+    "erect_raises_resonance",
+    "hands_in_lap_raises_resonance",
+];
 
 fn higher_resonance(single: &[CheckResult], id: &str, targets: &Targets) -> CheckResult {
     let pair = match targets.postures(id) {
@@ -705,10 +771,16 @@ fn compare_curve(d: &Dataset, resp: &PostureResponse) -> CurveComparison {
     match compared {
         Ok((m, x, scaled)) => {
             r.measured = x.rms_error;
-            r.passed = if d.acceptance.is_empty() {
-                x.rms_error.is_finite()
+            r.passed = if d.acceptance.judges(&resp.name) {
+                // A mass-scaled criterion without a body mass cannot pass (the loader refuses it).
+                let judged = if d.acceptance.mass_scaled {
+                    scaled.as_ref().map(|s| &s.metrics)
+                } else {
+                    Some(&x)
+                };
+                judged.is_some_and(|m| d.acceptance.passes(m))
             } else {
-                d.acceptance.passes(&x)
+                x.rms_error.is_finite()
             };
             r.note = metrics_note(&x, scaled.as_ref(), d, fit_use);
             out.metrics = Some(x);
@@ -737,7 +809,29 @@ fn acceptance_text(d: &Dataset) -> String {
     if let Some(x) = a.min_goodness_of_fit {
         v.push(format!("R2 >= {x}"));
     }
-    v.join(" and ")
+    if let Some(x) = a.max_relative_rms_error {
+        v.push(format!("relative rms error <= {:.0} %", 100.0 * x));
+    }
+    if let Some(x) = a.max_relative_peak_magnitude_error {
+        v.push(format!(
+            "|peak magnitude error| <= {:.0} % of the data's",
+            100.0 * x
+        ));
+    }
+    if let Some(x) = a.min_within_range_fraction {
+        v.push(format!(">= {:.0} % of points within range", 100.0 * x));
+    }
+    let mut s = v.join(" and ");
+    if a.mass_scaled {
+        s.push_str(" (mass-scaled)");
+    }
+    if let Some(p) = &a.postures {
+        s.push_str(&format!(
+            " (judged for {}; informational for others)",
+            p.join(", ")
+        ));
+    }
+    s
 }
 
 fn metrics_note(

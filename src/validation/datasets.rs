@@ -54,6 +54,18 @@ pub struct Acceptance {
     pub max_peak_magnitude_error: Option<f64>,
     /// Smallest allowed goodness of fit (coefficient of determination).
     pub min_goodness_of_fit: Option<f64>,
+    /// Largest allowed relative r.m.s. magnitude error (rms error / √(mean m²)).
+    pub max_relative_rms_error: Option<f64>,
+    /// Largest allowed |peak magnitude error| relative to the data's peak magnitude.
+    pub max_relative_peak_magnitude_error: Option<f64>,
+    /// Smallest allowed share of the points within the data's range (needs `lower` and `upper`).
+    pub min_within_range_fraction: Option<f64>,
+    /// Judge the mass-scaled comparison (needs the sidecar's `body_mass_kg`) rather than the raw one.
+    #[serde(default)]
+    pub mass_scaled: bool,
+    /// The postures the criteria judge (default: every posture of the dataset); the comparison with any
+    /// other posture of the dataset is informational.
+    pub postures: Option<Vec<String>>,
 }
 
 impl Acceptance {
@@ -62,15 +74,31 @@ impl Acceptance {
         *self == Acceptance::default()
     }
 
-    /// Whether `m` meets every stated criterion (NaN metrics fail).
+    /// Whether the criteria judge `posture` (otherwise its comparison is informational).
+    pub fn judges(&self, posture: &str) -> bool {
+        !self.is_empty()
+            && self
+                .postures
+                .as_ref()
+                .is_none_or(|p| p.iter().any(|n| n == posture))
+    }
+
+    /// Whether `m` meets every stated criterion (NaN metrics fail; a range criterion fails on data
+    /// without a range).
     pub fn passes(&self, m: &CurveMetrics) -> bool {
         let le = |v: f64, lim: Option<f64>| lim.is_none_or(|l| v.abs() <= l);
+        let ge = |v: f64, lim: Option<f64>| lim.is_none_or(|l| v >= l);
+        let relative_peak = m.peak_magnitude_error / m.data_peak_magnitude;
         le(m.rms_error, self.max_rms_error)
             && le(m.peak_frequency_error_hz, self.max_peak_frequency_error_hz)
             && le(m.peak_magnitude_error, self.max_peak_magnitude_error)
-            && self
-                .min_goodness_of_fit
-                .is_none_or(|l| m.goodness_of_fit >= l)
+            && ge(m.goodness_of_fit, self.min_goodness_of_fit)
+            && le(m.relative_rms_error, self.max_relative_rms_error)
+            && le(relative_peak, self.max_relative_peak_magnitude_error)
+            && ge(
+                m.within_range_fraction.unwrap_or(f64::NAN),
+                self.min_within_range_fraction,
+            )
     }
 }
 
@@ -350,6 +378,26 @@ fn parse_sidecar(path: &Path, text: &str) -> Result<Sidecar, LoadError> {
             "posture",
             format!("posture `{p}` is listed twice"),
             "list each posture once",
+        ));
+    }
+    if side.acceptance.mass_scaled && side.body_mass_kg.is_none() {
+        return Err(at(
+            "mass_scaled",
+            "`acceptance.mass_scaled: true` needs the subjects' `body_mass_kg`".into(),
+            "add body_mass_kg (as the source states it) or remove mass_scaled",
+        ));
+    }
+    if let Some(a) = side
+        .acceptance
+        .postures
+        .iter()
+        .flatten()
+        .find(|a| !postures.contains(a))
+    {
+        return Err(at(
+            "acceptance",
+            format!("acceptance names posture `{a}`, which is not among the dataset's postures"),
+            "acceptance.postures: a subset of `posture`",
         ));
     }
     if let Some(FittedTo::Postures(fitted)) = &side.fitted {

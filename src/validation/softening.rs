@@ -151,10 +151,13 @@ pub fn magnitude_softening(sys: &System, test: &SofteningTest) -> CheckResult {
         ),
         measured: f64::NAN,
         target: format!(
-            "{}, passes within {} to {} Hz (tolerance ours)",
+            "{}, passes within {} to {} Hz{} (tolerance ours)",
             target_text(&target),
             target.shift_hz[1],
-            target.shift_hz[0]
+            target.shift_hz[0],
+            target.min_coherence.map_or(String::new(), |c| format!(
+                " with coherence >= {c} over the band"
+            ))
         ),
         applicable: true,
         passed: false,
@@ -163,7 +166,11 @@ pub fn magnitude_softening(sys: &System, test: &SofteningTest) -> CheckResult {
     match (resonance(sys, test, lo), resonance(sys, test, hi)) {
         (Ok(a), Ok(b)) => {
             r.measured = b.frequency_hz - a.frequency_hz;
-            r.passed = (target.shift_hz[0]..=target.shift_hz[1]).contains(&r.measured);
+            // A shift measured on incoherent estimates is no laboratory result: the coherence must hold too.
+            let coherent = target
+                .min_coherence
+                .is_none_or(|c| a.min_coherence >= c && b.min_coherence >= c);
+            r.passed = coherent && (target.shift_hz[0]..=target.shift_hz[1]).contains(&r.measured);
             r.note = format!(
                 "{lo} m/s2: {:.2} Hz ({:.1} kg), {hi} m/s2: {:.2} Hz ({:.1} kg); min coherence {:.3}/{:.3}; {} s at dt {} s, {} s segments",
                 a.frequency_hz,

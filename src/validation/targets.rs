@@ -69,6 +69,8 @@ pub struct Acceptance {
     pub relative_tolerance: Option<f64>,
     /// Range of the resonance shift from the low to the high magnitude (Hz).
     pub shift_hz: Option<[f64; 2]>,
+    /// Smallest allowed coherence of an H1 estimate over its band (ours).
+    pub min_coherence: Option<f64>,
 }
 
 /// The Fairley & Griffin (1989) 1-DoF model of the normalised apparent mass, with the tolerances.
@@ -95,6 +97,8 @@ pub struct SofteningTarget {
     pub frequencies_hz: [f64; 2],
     /// Accepted shift, high minus low (Hz, ours).
     pub shift_hz: [f64; 2],
+    /// Smallest coherence the estimates must keep over the band (ours), when stated.
+    pub min_coherence: Option<f64>,
 }
 
 /// Every entry of targets.yaml.
@@ -208,6 +212,7 @@ impl Targets {
                 .acceptance
                 .shift_hz
                 .ok_or_else(|| missing(id, "shift_hz"))?,
+            min_coherence: e.acceptance.min_coherence,
         })
     }
 }

@@ -26,4 +26,6 @@ note: >-
   source gives the range 49-94 kg and no mean, so the mass-scaled comparison is not made. Compared with
   erect-no-backrest (erect, no backrest, hands in lap; held out: no shipped occupant posture was fitted to
   this curve), with Liang & Chiang's no-backrest model as printed and with its damping-swapped variant
-  (marked fitted, see `fitted`). No acceptance criterion: the comparison is informational.
+  (marked fitted, see `fitted`). The acceptance criteria are ours (issue 10), for the posture they name; the other postures' comparisons are informational.
+# Acceptance: ours (issue 10 of the project), not the source's.
+acceptance: { postures: [erect-no-backrest], max_relative_rms_error: 0.10, min_within_range_fraction: 0.9 }

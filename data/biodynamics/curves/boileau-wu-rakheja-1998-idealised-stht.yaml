@@ -26,4 +26,6 @@ note: >-
   model as printed and with its damping-swapped variant (models/published/README.md). Held out for
   erect-no-backrest: the occupant's springs were fitted on normal-no-backrest to a 5 Hz STHT peak of Boileau &
   Rakheja (1998), a related measurement, but never to this curve. Marked fitted for the two published
-  postures (see `fitted`). No acceptance criterion: the comparison is informational.
+  postures (see `fitted`). The acceptance criteria are ours (issue 10), for the posture they name; the other postures' comparisons are informational.
+# Acceptance: ours (issue 10 of the project), not the source's.
+acceptance: { postures: [erect-no-backrest], max_rms_error: 0.10, min_within_range_fraction: 0.9 }

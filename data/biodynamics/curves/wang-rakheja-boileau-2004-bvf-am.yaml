@@ -26,4 +26,6 @@ note: >-
   the paper fitted to Wang et al.'s data (so that comparison is not independent evidence). Our transcription
   names this curve "vertical backrest"; Wang et al. studied a vertical and an inclined backrest, and Liang &
   Chiang's posture for these data is at 12 deg: which backrest condition their Table 3 shows could not be
-  checked against the paper here. No acceptance criterion: informational.
+  checked against the paper here. The acceptance criteria are ours (issue 10), for the posture they name; the other postures' comparisons are informational.
+# Acceptance: ours (issue 10 of the project), not the source's.
+acceptance: { postures: [normal-backrest-vertical], mass_scaled: true, max_relative_rms_error: 0.10, max_peak_frequency_error_hz: 0.4, max_relative_peak_magnitude_error: 0.10 }

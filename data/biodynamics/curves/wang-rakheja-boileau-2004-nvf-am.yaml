@@ -23,4 +23,6 @@ confidence: >-
 note: >-
   Compared with normal-no-backrest (no backrest; the occupant's hands are in the lap). Held out: the
   occupant's fitted springs were fitted to feature targets (Fairley & Griffin's 1-DoF f0 and damping ratio, a
-  5 Hz STHT peak), never to this curve. No acceptance criterion: the comparison is informational.
+  5 Hz STHT peak), never to this curve. The acceptance criteria are ours (issue 10), for the posture they name; the other postures' comparisons are informational.
+# Acceptance: ours (issue 10 of the project), not the source's.
+acceptance: { postures: [normal-no-backrest], mass_scaled: true, max_relative_rms_error: 0.10, max_peak_frequency_error_hz: 0.4, max_relative_peak_magnitude_error: 0.10 }
