@@ -256,7 +256,7 @@ fn a_pitch_only_bushing_is_a_torsional_spring() {
     assert!((m[0].damping_ratio - zeta).abs() < 1e-9);
 }
 
-fn load_error(posture: &str, urdf: &str) -> String {
+pub(crate) fn load_error(posture: &str, urdf: &str) -> String {
     match Model::from_texts(std::path::Path::new("inline/posture.yaml"), posture, urdf) {
         Ok(_) => panic!("accepted:\n{posture}"),
         Err(e) => e.to_string(),

@@ -22,4 +22,5 @@ mod recording;
 mod ride;
 mod softening;
 mod time_domain;
+mod tissue_laws;
 mod validation;
