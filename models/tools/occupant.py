@@ -257,6 +257,28 @@ CONTACT_LAWS = {
 }
 
 
+# The car seat of Cho & Yoon (2001), as tabulated by Liang & Chiang (2008) Table 4 (seat and back cushion):
+# in `normal-backrest-21-car-seat` the cushion takes the `series` place of each contact, so the seat input moves
+# the seat frame under the cushion. A component carries one series element, so there the tissue is its
+# small-amplitude (linear) limit, k1 and c1 alone; along the backrest the slip interface stays, so the back
+# cushion acts normal to the backrest only. C1/C2 of Cho & Yoon sit under the ischia and the
+# thighs, as ours; their single back contact C3 is split evenly over our two back contacts (half of each value,
+# the two in parallel adding up to the table's).
+CY = "Liang & Chiang 2008 Table 4 (Cho & Yoon 2001)"
+CAR_SEAT = {
+    "ischial": dict(normal_series=(36150.0, 178.5, None), shear_series=(110650.0, 308.0, None),
+                    notes=[f"car seat: seat cushion in series, {CY} rows ksv1, csv1 (normal) and ksh1, csh1 (shear)"]),
+    "thigh": dict(normal_series=(36150.0, 178.5, None), shear_series=(110650.0, 308.0, None),
+                  notes=[f"car seat: seat cushion in series, {CY} rows ksv2, csv2 (normal) and ksh2, csh2 (shear)"]),
+    "lumbar_back": dict(normal_series=(213200.0 / 2, 672.0 / 2, None), shear_series=(0.0, 1.0e3, None),
+                        notes=[f"car seat: back cushion in series normal to the backrest, half of {CY} rows ksh3, csh3 "
+                               "(read as models/published/README.md does); along the backrest the slip interface stays "
+                               "(one series element per component), so ksv3, csv3 are not used"]),
+    "thoracic_back": dict(normal_series=(213200.0 / 2, 672.0 / 2, None), shear_series=(0.0, 1.0e3, None),
+                          notes=[f"car seat: the other half of {CY} rows ksh3, csh3, as lumbar_back"]),
+}
+
+
 def series_text(series):
     if series is None:
         return ""
@@ -289,6 +311,13 @@ POSTURES = {
                                  desc="Slouched trunk (pelvis back, kyphotic, head forward), no backrest, hands in lap"),
     "normal-backrest-vertical": dict(angles=trunk(0.0), backrest=0.0,
                                      desc="Normal upright trunk against a vertical backrest, hands in lap"),
+    "normal-backrest-12": dict(angles=trunk(12.0), backrest=12.0,
+                               desc="Normal trunk against a backrest inclined 12 deg from vertical (the inclined backrest "
+                                    "of Wang et al. 2004), flat rigid seat pan, hands in lap"),
+    "normal-backrest-21-car-seat": dict(angles=trunk(21.0), backrest=21.0, car_seat=True,
+                                        desc="Normal trunk on the car seat of Cho & Yoon (2001), backrest 21 deg from vertical, "
+                                             "their seat and back cushions (Table 4 of Liang & Chiang 2008) in series with "
+                                             "the tissue, seat pan flat (ASSUMED), hands in lap"),
     "normal-backrest-10": dict(angles=trunk(10.0), backrest=10.0,
                                desc="Normal trunk against a backrest reclined 10 deg from vertical, hands in lap"),
     "normal-backrest-20": dict(angles=trunk(20.0), backrest=20.0,
@@ -450,7 +479,12 @@ def posture(name, p, seg, g, s_l, urdf_rel, viscera_mass):
     L.append("couplings:")
     for cname, lk, pt, target, uni in contacts:
         (kn, cn), (ks, cs), note = CONTACTS[cname]
-        extra = CONTACT_LAWS.get(cname, {})
+        extra = dict(CONTACT_LAWS.get(cname, {}))
+        if p.get("car_seat") and cname in CAR_SEAT:
+            extra.pop("normal_series", None), extra.pop("shear_series", None)
+            extra["notes"] = [n for n in extra.get("notes", []) if not n.startswith(("normal:", "shear:"))]
+            extra["notes"] = extra["notes"] + CAR_SEAT[cname]["notes"]
+            extra.update({k: v for k, v in CAR_SEAT[cname].items() if k != "notes"})
         L.append(f"  - name: {cname}")
         L.append(f"    a: {{ link: {lk}, point: [{pt[0]:.5f}, 0.0, {pt[1]:.5f}] }}")
         if target.startswith("link:"):
@@ -461,7 +495,8 @@ def posture(name, p, seg, g, s_l, urdf_rel, viscera_mass):
         for why in extra.get("notes", []):
             L.append(f"    # {why}")
         L.append(f"    normal: {{ stiffness: {fmt(kn)}, damping: {fmt(cn)}{series_text(extra.get('normal_series'))} }}")
-        L.append(f"    shear:  {{ stiffness: {fmt(ks)}, damping: {fmt(cs)}{series_text(extra.get('shear_series'))} }}")
+        no_share = ", preload: false" if extra.get("shear_preload") is False else ""
+        L.append(f"    shear:  {{ stiffness: {fmt(ks)}, damping: {fmt(cs)}{no_share}{series_text(extra.get('shear_series'))} }}")
         if "pitch" in extra:
             kp, cp = extra["pitch"]
             L.append(f"    pitch:  {{ stiffness: {fmt(kp)}, damping: {fmt(cp)} }}")
