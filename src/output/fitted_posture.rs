@@ -6,10 +6,13 @@ use std::path::{Path, PathBuf};
 
 use super::atomic::{resolve_links, Temporary};
 use super::guard::{OverwritesInput, ReadFiles};
-use crate::model::parameters::{self, Edit};
+use crate::model::parameters::{self, Edit, Parameter};
 use crate::model::yaml_index::YamlIndex;
 use crate::model::{LoadError, Model};
-use crate::validation::fit::{EvaluationError, FitProblem, FitReport, Target};
+use crate::validation::fit::{
+    EvaluationError, FitProblem, FitReport, JointProblem, JointReport, JointTermKind, Target, Term,
+    TermValue,
+};
 
 /// Why a fitted posture cannot be written, or does not reproduce the fit.
 #[derive(Debug, thiserror::Error)]
@@ -43,6 +46,14 @@ pub enum FittedPostureError {
         path: PathBuf,
         /// Why.
         source: EvaluationError,
+    },
+    /// A written posture of a joint fit does not evaluate.
+    #[error("{}: the written postures do not evaluate: {message}", path.display())]
+    JointDoesNotEvaluate {
+        /// The first output.
+        path: PathBuf,
+        /// Why.
+        message: String,
     },
     /// The written posture gives another cost.
     #[error("{}: the written posture gives cost {written:e}, the fit {fitted:e}", path.display())]
@@ -125,23 +136,50 @@ pub fn fitted_text(
     command_line: &str,
     out: &Path,
 ) -> Result<String, FittedPostureError> {
+    let targets: Vec<String> = report.targets.iter().map(Target::label).collect();
+    let values: Vec<(&Parameter, f64)> = report
+        .params
+        .iter()
+        .zip(&report.values)
+        .flat_map(|(p, v)| p.all().map(move |q| (q, *v)))
+        .collect();
+    let rewrite = Rewrite {
+        values: &values,
+        against: &targets.join(", "),
+        name: report.options.name.as_deref(),
+    };
+    rewritten_posture(model, &rewrite, &provenance(report, command_line), out)
+}
+
+/// What to write into a posture: the fitted values, what they were fitted against (for each value's
+/// note) and a new `name:`.
+struct Rewrite<'a> {
+    values: &'a [(&'a Parameter, f64)],
+    against: &'a str,
+    name: Option<&'a str>,
+}
+
+/// The posture's text with the values of `rewrite` replaced in place and noted, `model:` rewritten for
+/// `out`'s directory, and `header` on top as comments.
+fn rewritten_posture(
+    model: &Model,
+    rewrite: &Rewrite,
+    header: &[String],
+    out: &Path,
+) -> Result<String, FittedPostureError> {
     let path = &model.posture_file;
     let text = std::fs::read_to_string(path).map_err(|source| FittedPostureError::Read {
         path: path.clone(),
         source,
     })?;
-    let targets: Vec<String> = report.targets.iter().map(Target::label).collect();
-    let targets = targets.join(", ");
-    let mut edits: Vec<Edit> = report
-        .params
+    let targets = rewrite.against;
+    let mut edits: Vec<Edit> = rewrite
+        .values
         .iter()
-        .zip(&report.values)
-        .flat_map(|(p, v)| {
-            p.all().map(move |q| Edit {
-                key: q.yaml_key(model),
-                value: format!("{v:e}"),
-                note: String::new(),
-            })
+        .map(|(q, v)| Edit {
+            key: q.yaml_key(model),
+            value: format!("{v:e}"),
+            note: String::new(),
         })
         .collect();
     let n = edits.len();
@@ -156,10 +194,10 @@ pub fn fitted_text(
             note: String::new(),
         });
     }
-    if let Some(name) = &report.options.name {
+    if let Some(name) = rewrite.name {
         edits.push(Edit {
             key: "name".into(),
-            value: name.clone(),
+            value: name.to_string(),
             note: format!("renamed by seatdyn fit (was {})", model.name),
         });
     }
@@ -190,9 +228,9 @@ pub fn fitted_text(
     }
     let (body, _) = parameters::rewrite_posture(path, &text, &edits)?;
     let mut out_text = String::new();
-    for l in provenance(report, command_line) {
+    for l in header {
         out_text.push_str("# ");
-        out_text.push_str(&l);
+        out_text.push_str(l);
         out_text.push('\n');
     }
     out_text.push_str("#\n");
@@ -286,4 +324,229 @@ fn write_error(out: &Path, source: std::io::Error) -> FittedPostureError {
         path: out.to_path_buf(),
         source,
     }
+}
+
+/// Where the joint fit writes posture `p`: `<output dir>/<file stem><suffix>.yaml`.
+pub fn joint_output_path(problem: &JointProblem, p: usize) -> PathBuf {
+    let m = &problem.models[p];
+    let stem = m
+        .posture_file
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| m.name.clone());
+    let suffix = problem.spec.output.suffix.as_deref().unwrap_or("");
+    problem
+        .spec
+        .output
+        .dir
+        .join(format!("{stem}{suffix}.yaml"))
+}
+
+fn term_line(t: &Term, names: &[&str], before: &TermValue, after: &TermValue) -> String {
+    let range = match &t.kind {
+        JointTermKind::Dataset {
+            range: Some(w), ..
+        } => format!(", range {w}"),
+        _ => String::new(),
+    };
+    let values = if before.relative_rms.is_nan() {
+        let r: Vec<String> = after.residuals.iter().map(|x| format!("{x:+.4e}")).collect();
+        format!("residuals {}", r.join(", "))
+    } else {
+        let within = match (before.within_range, after.within_range) {
+            (Some(a), Some(b)) => format!(", within range {:.0} % -> {:.0} %", 100.0 * a, 100.0 * b),
+            _ => String::new(),
+        };
+        format!(
+            "relative rms {:.4} -> {:.4}{within} ({} points)",
+            before.relative_rms, after.relative_rms, after.points
+        )
+    };
+    format!(
+        "{} [posture {}] (weight {}{range}): {values}",
+        t.label(),
+        names[t.posture],
+        t.weight
+    )
+}
+
+/// The header of joint-fitted posture `p`: the spec, the postures fitted together, the terms that shaped
+/// its values (as `dataset:PATH`, so that `seatdyn validate` marks those comparisons `fitted`), its
+/// held-out terms (never written as `dataset:`), its parameters with bounds and sources, the starts.
+pub fn joint_provenance(
+    problem: &JointProblem,
+    report: &JointReport,
+    p: usize,
+    command_line: &str,
+) -> Vec<String> {
+    let names = problem.posture_names();
+    let coupled = problem.coupled_postures(p);
+    let mut h = vec![
+        "Fitted jointly by `seatdyn fit --spec` (docs/fit.md, \"Joint fits\"). Values marked `fitted by seatdyn fit`".to_string(),
+        "below were fitted; everything else is the input posture, unchanged.".to_string(),
+        format!("spec: {}", problem.spec.file.display()),
+        format!("command: {command_line}"),
+        format!(
+            "postures fitted together: {} (this one: {})",
+            names.join(", "),
+            names[p]
+        ),
+        "fitted terms that shaped this posture's values (its own, and those of postures sharing a parameter".to_string(),
+        "with it; cost = sum of weight * r^2, r the relative rms of |H|, mass-scaled where the sidecar states".to_string(),
+        "body_mass_kg; before -> after):".to_string(),
+    ];
+    for (k, t) in problem.terms.iter().enumerate() {
+        if coupled.contains(&t.posture) {
+            h.push(format!(
+                "  {}",
+                term_line(t, &names, &report.before.terms[k], &report.after.terms[k])
+            ));
+        }
+    }
+    let held: Vec<usize> = (0..problem.held_out.len())
+        .filter(|&k| problem.held_out[k].posture == p)
+        .collect();
+    if !held.is_empty() {
+        h.push("held out (validation only, never in the cost; before -> after):".to_string());
+        for k in held {
+            let t = &problem.held_out[k];
+            // Not as `dataset:PATH`: validate would read that as fitted.
+            let line = term_line(t, &names, &report.before.held_out[k], &report.after.held_out[k]);
+            h.push(format!("  held out: {}", line.trim_start_matches("dataset:")));
+        }
+    }
+    h.push("parameters of this posture [lower, upper] (SI; bound source): before -> fitted".to_string());
+    for (j, jp) in problem.params.iter().enumerate() {
+        if !jp.applies.iter().any(|(i, _)| *i == p) {
+            continue;
+        }
+        let with: Vec<&str> = jp.applies.iter().map(|(i, _)| names[*i]).collect();
+        let scope = match &jp.spec.posture {
+            Some(_) => "specific to this posture".to_string(),
+            None => format!("shared by {}", with.join(", ")),
+        };
+        let (v0, v) = (report.initial[j], report.values[j]);
+        h.push(format!(
+            "  {} [{:e}, {:e}] ({}; {scope}): {v0:e} -> {v:.6e}{}",
+            jp.label(),
+            jp.spec.lo,
+            jp.spec.hi,
+            jp.spec.source,
+            jp.at_bound(v)
+        ));
+    }
+    h.push(format!(
+        "starts: {} (seed {}; start 0 = the postures' values), Nelder-Mead on log parameters, max {} iterations, tolerance {:e}",
+        report.starts.len(),
+        problem.spec.seed,
+        problem.spec.max_iters,
+        report.tolerance
+    ));
+    for (i, s) in report.starts.iter().enumerate() {
+        h.push(format!(
+            "  start {i}: cost {:.6e} after {} evaluations{}",
+            s.cost,
+            s.evaluations,
+            if i == report.best { " (best)" } else { "" }
+        ));
+    }
+    h.push(format!(
+        "cost (all postures): {:.6e} before, {:.6e} fitted",
+        report.before.cost, report.after.cost
+    ));
+    h
+}
+
+/// Writes every joint-fitted posture into the spec's output folder, atomically and all or none: each is
+/// written to a temporary file beside its destination, the set is reloaded and must reproduce the fitted
+/// cost (to 1e-9 relative), and only then are they renamed into place. Refuses to write over any file
+/// the fit read. Returns the paths written.
+pub fn write_joint_fitted(
+    problem: &JointProblem,
+    report: &JointReport,
+    command_line: &str,
+) -> Result<Vec<PathBuf>, FittedPostureError> {
+    let read = joint_read_files(problem);
+    let outs: Vec<PathBuf> = (0..problem.models.len())
+        .map(|p| joint_output_path(problem, p))
+        .collect();
+    for out in &outs {
+        read.check(out)?;
+    }
+    let mut temporaries = Vec::new();
+    let mut reloaded = Vec::new();
+    let spec_name = problem.spec.file.display().to_string();
+    let against = format!("the terms of {spec_name} (header)");
+    for (p, out) in outs.iter().enumerate() {
+        let model = &problem.models[p];
+        let values: Vec<(&Parameter, f64)> = problem
+            .params
+            .iter()
+            .zip(&report.values)
+            .flat_map(|(jp, v)| {
+                jp.applies
+                    .iter()
+                    .filter(|(i, _)| *i == p)
+                    .flat_map(move |(_, qs)| qs.iter().map(move |q| (q, *v)))
+            })
+            .collect();
+        let name = problem
+            .spec
+            .output
+            .suffix
+            .as_ref()
+            .map(|s| format!("{}{s}", model.name));
+        let rewrite = Rewrite {
+            values: &values,
+            against: &against,
+            name: name.as_deref(),
+        };
+        let header = joint_provenance(problem, report, p, command_line);
+        let text = rewritten_posture(model, &rewrite, &header, out)?;
+        let target = resolve_links(out).map_err(|source| write_error(out, source))?;
+        let tmp = Temporary::new(&target);
+        std::fs::write(tmp.path(), &text)
+            .and_then(|()| std::fs::File::open(tmp.path())?.sync_all())
+            .map_err(|source| write_error(out, source))?;
+        reloaded.push(Model::load(tmp.path())?);
+        temporaries.push((tmp, target));
+    }
+    let again = problem.with_models(reloaded);
+    let first = outs.first().cloned().unwrap_or_default();
+    let cost = again
+        .evaluate(&again.initial_values())
+        .map_err(|e| FittedPostureError::JointDoesNotEvaluate {
+            path: first.clone(),
+            message: e.to_string(),
+        })?
+        .cost;
+    let c = report.after.cost;
+    if (cost - c).abs() > 1e-9 * c.abs().max(1e-12) {
+        return Err(FittedPostureError::NotReproduced {
+            path: first,
+            written: cost,
+            fitted: c,
+        });
+    }
+    for ((tmp, target), out) in temporaries.into_iter().zip(&outs) {
+        tmp.rename_to(&target)
+            .map_err(|source| write_error(out, source))?;
+    }
+    Ok(outs)
+}
+
+/// Every file the joint fit read: the spec, the postures and their URDFs, the datasets.
+pub fn joint_read_files(problem: &JointProblem) -> ReadFiles {
+    let mut read = ReadFiles::new();
+    read.add_as(&problem.spec.file, "the fit spec");
+    for m in &problem.models {
+        read.extend(&ReadFiles::of_model(m));
+    }
+    for t in problem.terms.iter().chain(&problem.held_out) {
+        if let Some(d) = t.dataset() {
+            read.add_as(&d.path, "a dataset");
+            read.add_as(&d.path.with_extension("yaml"), "a dataset sidecar");
+        }
+    }
+    read
 }

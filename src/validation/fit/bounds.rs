@@ -53,14 +53,7 @@ pub fn parse_param(model: &Model, text: &str) -> Result<Bounded, FitError> {
     let mut paths = path.split(',').map(|p| Parameter::find(model, p.trim()));
     let parameter = paths.next().ok_or_else(|| usage("empty --param", hint))??;
     let tied = paths.collect::<Result<Vec<_>, _>>()?;
-    // Tied values share one number, so they must share its unit.
-    let kind = |p: &Parameter| (p.field, matches!(p.spring, SpringRef::Joint(_)));
-    if let Some(t) = tied.iter().find(|t| kind(t) != kind(&parameter)) {
-        return Err(usage(
-            format!("--param `{text}`: `{}` cannot be tied to `{}` (different units)", t.path, parameter.path),
-            "tie stiffness to stiffness and damping to damping, joints to joints and couplings to couplings",
-        ));
-    }
+    check_tie(&parameter, &tied, &format!("--param `{text}`"))?;
     let (lo, hi) = range
         .split_once(':')
         .and_then(|(a, b)| Some((a.trim().parse::<f64>().ok()?, b.trim().parse::<f64>().ok()?)))
@@ -82,4 +75,16 @@ pub fn parse_param(model: &Model, text: &str) -> Result<Bounded, FitError> {
         lo,
         hi,
     })
+}
+
+/// Tied values share one number, so they must share its unit.
+pub(crate) fn check_tie(parameter: &Parameter, tied: &[Parameter], text: &str) -> Result<(), FitError> {
+    let kind = |p: &Parameter| (p.field, matches!(p.spring, SpringRef::Joint(_)));
+    if let Some(t) = tied.iter().find(|t| kind(t) != kind(parameter)) {
+        return Err(usage(
+            format!("{text}: `{}` cannot be tied to `{}` (different units)", t.path, parameter.path),
+            "tie stiffness to stiffness and damping to damping, joints to joints and couplings to couplings",
+        ));
+    }
+    Ok(())
 }

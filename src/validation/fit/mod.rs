@@ -12,14 +12,21 @@
 //! fitted posture is written by [`crate::output::fitted_posture`].
 
 mod bounds;
+mod joint;
 mod objective;
 mod search;
+mod spec;
 
 use std::path::PathBuf;
 
 pub use bounds::{parse_param, Bounded};
 pub use objective::{Target, TargetKind};
-pub use search::fit;
+pub use joint::{
+    fit_joint, fitted_datasets_of, total_iterations, JointEvaluation, JointParam, JointProblem,
+    JointReport, Term, TermKind as JointTermKind, TermValue,
+};
+pub use search::{fit, IterationProgress};
+pub use spec::{FitSpec, OutputSpec, ParamSpec, SpecLine, TermSource, TermSpec};
 
 use crate::analysis::{frequency_response, linearise, Frf, FrfError, Method};
 use crate::mechanics::{MechanicsError, System};
@@ -50,6 +57,14 @@ pub enum FitError {
     Model {
         /// Which model: the posture at its own values, or the fitted one.
         which: &'static str,
+        /// Why.
+        source: EvaluationError,
+    },
+    /// A posture of a joint fit cannot be evaluated.
+    #[error("posture `{posture}`: {source}")]
+    Posture {
+        /// The posture's name.
+        posture: String,
         /// Why.
         source: EvaluationError,
     },
@@ -261,20 +276,11 @@ impl FitProblem {
     /// The optimizer's cost at log-parameters `x`: outside the bounds the model is evaluated at the
     /// nearest bound and a quadratic penalty in the log distance pushes the simplex back in.
     pub(crate) fn log_cost(&self, x: &[f64]) -> f64 {
-        let penalty: f64 = self
-            .params
-            .iter()
-            .zip(x)
-            .map(|(p, x)| {
-                let (a, b) = (p.lo.ln(), p.hi.ln());
-                let out = (x - x.clamp(a, b)) / (b - a);
-                1e2 * out * out
-            })
-            .sum();
+        let log_box: Vec<(f64, f64)> = self.params.iter().map(|p| (p.lo.ln(), p.hi.ln())).collect();
         let c = self
             .evaluate_model(self.model_with(&self.to_values(x)), false)
             .map_or(FAILED_COST, |e| e.cost);
-        c + penalty
+        c + search::box_penalty(&log_box, x)
     }
 }
 
@@ -307,7 +313,7 @@ impl Default for FitOptions {
 }
 
 /// One start of the multi-start search.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize)]
 pub struct StartResult {
     /// Starting values (SI).
     pub start: Vec<f64>,
