@@ -1,12 +1,16 @@
 //! `seatdyn fit`: fit spring parameters of a posture to biodynamic targets; write a new posture.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use seatdyn::model::Model;
-use seatdyn::output::fitted_posture::write_fitted;
+use seatdyn::output::fitted_posture::{
+    joint_output_path, joint_read_files, write_fitted, write_joint_fitted, write_joint_report,
+};
 use seatdyn::output::guard::ReadFiles;
 use seatdyn::validation::fit::{
-    fit, parse_param, FitOptions, FitProblem, FitReport, Target, TargetKind,
+    fit, fit_joint, parse_param, total_iterations, FitOptions, FitProblem, FitReport, FitSpec,
+    JointProblem, JointReport, Target, TargetKind, Term, TermValue,
 };
 
 /// Fit stiffness and damping values of a posture to targets, and write the fitted posture to a new file.
@@ -20,21 +24,40 @@ use seatdyn::validation::fit::{
 /// residuals; Nelder–Mead runs from `--starts` points (the posture's values, then seeded random ones).
 /// The output keeps every line and comment of the input, marks each fitted value, and starts with the
 /// fit's provenance; it is reloaded to check it reproduces the fit. See docs/fit.md.
+///
+/// Joint fit of one body in several postures: `seatdyn fit --spec models/fits/occupant-joint.yaml
+/// --output-dir target/fits/occupant`. The spec (YAML, paths relative to it) lists the postures, the
+/// `shared:` parameters (set in every posture that has them) and the `specific:` ones (`posture: NAME`),
+/// each with `bounds: [LO, HI]` and the bounds' `source`; the `terms:` of the cost
+/// (`{posture: NAME, dataset: curve.csv, weight: 1, range: 0.5}` or `{posture: NAME, target: am_static}`)
+/// and the `held_out:` ones (reported before -> after, never in the cost); `starts`, `seed`,
+/// `max_iters` and `output: {dir: ..., suffix: -fitted}`. Every fitted posture is written with its
+/// provenance, with fit-report.json, fit-parameters.csv and fit-terms.csv beside them. See docs/fit.md,
+/// "Joint fits".
 #[derive(clap::Args, Debug)]
 pub struct FitArgs {
-    /// The posture to fit (YAML); it is never overwritten.
-    pub posture: PathBuf,
+    /// The posture to fit (YAML); it is never overwritten. Not with --spec.
+    #[arg(required_unless_present = "spec", conflicts_with = "spec")]
+    pub posture: Option<PathBuf>,
+    /// A joint fit specification (YAML): several postures, shared and posture-specific parameters,
+    /// fitted and held-out terms, e.g. `models/fits/occupant-joint.yaml` (docs/fit.md, "Joint fits").
+    #[arg(long, conflicts_with_all = ["targets", "params", "output", "name"])]
+    pub spec: Option<PathBuf>,
+    /// With --spec: the folder for the fitted postures and the report, instead of the spec's
+    /// `output.dir` (created if missing).
+    #[arg(long, requires = "spec")]
+    pub output_dir: Option<PathBuf>,
     /// A target, repeatable: `am_normalised_1dof`, `am_peak_hz=5.0`, `stht_peak_hz=5.0@2`, `am_static`,
     /// `dataset:curves/x.csv`.
-    #[arg(long = "target", required = true)]
+    #[arg(long = "target", required_unless_present = "spec")]
     pub targets: Vec<String>,
     /// A parameter and its bounds, repeatable: `couplings.ischial.normal.stiffness=1e4:2e5`; tie
     /// others to it with commas: `couplings.ischial.normal.stiffness,couplings.thigh.normal.stiffness=1e4:2e5`.
-    #[arg(long = "param", required = true)]
+    #[arg(long = "param", required_unless_present = "spec")]
     pub params: Vec<String>,
     /// The fitted posture (a new file; relative `model:` paths are rewritten for its directory).
-    #[arg(short, long)]
-    pub output: PathBuf,
+    #[arg(short, long, required_unless_present = "spec")]
+    pub output: Option<PathBuf>,
     /// Number of starts (the first is the posture's own values).
     #[arg(long, default_value_t = 4)]
     pub starts: usize,
@@ -52,7 +75,13 @@ pub struct FitArgs {
 
 /// Runs `seatdyn fit`.
 pub fn run(args: &FitArgs) -> anyhow::Result<()> {
-    let model = Model::load(&args.posture)?;
+    if let Some(spec) = &args.spec {
+        return run_joint(spec, args.output_dir.as_deref());
+    }
+    let (Some(posture), Some(output)) = (&args.posture, &args.output) else {
+        anyhow::bail!("seatdyn fit needs a posture and -o, or --spec FILE.yaml");
+    };
+    let model = Model::load(posture)?;
     let params = args
         .params
         .iter()
@@ -71,15 +100,15 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
         }
     }
     // Refused before minutes of fitting, not after.
-    super::refuse_inputs(&read, [args.output.as_path()])?;
-    let dir = match args.output.parent() {
+    super::refuse_inputs(&read, [output.as_path()])?;
+    let dir = match output.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => std::path::Path::new("."),
     };
     anyhow::ensure!(
         dir.is_dir(),
         "-o {}: the directory {} does not exist\n  hint: create it first (the fit is written there when it ends)",
-        args.output.display(),
+        output.display(),
         dir.display()
     );
     let problem = FitProblem::new(model, params, targets)?;
@@ -94,11 +123,11 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
     let report = fit(&problem, options, &|| bar.inc(1))?;
     bar.finish_and_clear();
     let command = command_line();
-    write_fitted(&problem, &report, &command, &args.output)?;
+    write_fitted(&problem, &report, &command, output)?;
     print_summary(&report)?;
     eprintln!(
         "fitted posture written to {} (reloaded: reproduces cost {:.6e})",
-        args.output.display(),
+        output.display(),
         report.fitted.cost
     );
     Ok(())
@@ -155,6 +184,118 @@ fn print_summary(r: &FitReport) -> anyhow::Result<()> {
     )?;
     say!(
         "{} evaluations in {:.2} s ({:.0} per second)",
+        r.evaluations,
+        r.seconds,
+        r.evaluations as f64 / r.seconds.max(1e-9)
+    )?;
+    Ok(())
+}
+
+/// Runs `seatdyn fit --spec FILE.yaml`: the joint fit, its summary, the fitted postures and the report.
+fn run_joint(spec: &Path, output_dir: Option<&Path>) -> anyhow::Result<()> {
+    let mut spec = FitSpec::load(spec)?;
+    if let Some(dir) = output_dir {
+        spec.output.dir = dir.to_path_buf();
+    }
+    let problem = JointProblem::from_spec(spec)?;
+    let read = joint_read_files(&problem);
+    let outs: Vec<PathBuf> = (0..problem.models.len())
+        .map(|p| joint_output_path(&problem, p))
+        .collect();
+    // Refused before minutes of fitting, not after.
+    super::refuse_inputs(&read, outs.iter().map(PathBuf::as_path))?;
+    let dir = &problem.spec.output.dir;
+    std::fs::create_dir_all(dir)
+        .map_err(|e| anyhow::anyhow!("cannot create the output folder {}: {e}", dir.display()))?;
+    print_applies(&problem)?;
+    let bar = super::count_bar(total_iterations(&problem), "fitting (iterations)");
+    let tick = bar.clone();
+    let report = fit_joint(&problem, Some(Arc::new(move |n| tick.inc(n))))?;
+    bar.finish_and_clear();
+    let command = command_line();
+    let written = write_joint_fitted(&problem, &report, &command)?;
+    let reports = write_joint_report(&problem, &report, &written, &command)?;
+    print_joint_summary(&problem, &report)?;
+    for p in written.iter().chain(&reports) {
+        eprintln!("written: {}", p.display());
+    }
+    Ok(())
+}
+
+/// Which postures each parameter applies to (a shared one: every posture that has it).
+fn print_applies(problem: &JointProblem) -> anyhow::Result<()> {
+    let names = problem.posture_names();
+    for p in &problem.params {
+        let to: Vec<&str> = p.applies.iter().map(|(i, _)| names[*i]).collect();
+        let kind = if p.spec.posture.is_some() { "specific" } else { "shared" };
+        say!("{kind} {} -> {}", p.label(), to.join(", "))?;
+    }
+    Ok(())
+}
+
+fn print_joint_summary(problem: &JointProblem, r: &JointReport) -> anyhow::Result<()> {
+    say!(
+        "\n{:<44} {:>11} {:>11}  {:<22} {:<10} source",
+        "parameter",
+        "start",
+        "fitted",
+        "bounds",
+        "at bound"
+    )?;
+    for (j, p) in problem.params.iter().enumerate() {
+        let flag = p.at_bound(r.values[j]).trim().trim_matches(['(', ')']);
+        let flag = flag.strip_prefix("at the ").unwrap_or(flag);
+        say!(
+            "{:<44} {:>11.4e} {:>11.4e}  {:<22} {:<10} {}",
+            p.label(),
+            r.initial[j],
+            r.values[j],
+            format!("[{:.3e}, {:.3e}]", p.spec.lo, p.spec.hi),
+            if flag.is_empty() { "-" } else { flag },
+            p.spec.source
+        )?;
+    }
+    let names = problem.posture_names();
+    say!(
+        "\n{:<9} {:<26} {:<48} {:>17}  within range",
+        "role",
+        "posture",
+        "term",
+        "rel. rms"
+    )?;
+    let line = |role: &str, t: &Term, b: &TermValue, a: &TermValue| {
+        let label = t.label();
+        let label = label.rsplit('/').next().unwrap_or(&label).to_string();
+        let rms = if b.relative_rms.is_nan() {
+            let r: Vec<String> = a.residuals.iter().map(|x| format!("{x:+.2e}")).collect();
+            format!("residuals {}", r.join(", "))
+        } else {
+            format!("{:.4} -> {:.4}", b.relative_rms, a.relative_rms)
+        };
+        let within = match (b.within_range, a.within_range) {
+            (Some(x), Some(y)) => format!("{:.0} % -> {:.0} %", 100.0 * x, 100.0 * y),
+            _ => "-".into(),
+        };
+        say!("{role:<9} {:<26} {label:<48} {rms:>17}  {within}", names[t.posture])
+    };
+    for (k, t) in problem.terms.iter().enumerate() {
+        line("fitted", t, &r.before.terms[k], &r.after.terms[k])?;
+    }
+    for (k, t) in problem.held_out.iter().enumerate() {
+        line("held out", t, &r.before.held_out[k], &r.after.held_out[k])?;
+    }
+    for (i, s) in r.starts.iter().enumerate() {
+        say!(
+            "start {i}: cost {:.6e} ({} evaluations){}",
+            s.cost,
+            s.evaluations,
+            if i == r.best { "  best" } else { "" }
+        )?;
+    }
+    say!(
+        "\ncost {:.6e} -> {:.6e}; {} evaluations in {:.2} s ({:.0} per second)",
+        r.before.cost,
+        r.after.cost,
         r.evaluations,
         r.seconds,
         r.evaluations as f64 / r.seconds.max(1e-9)

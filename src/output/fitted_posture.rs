@@ -4,7 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
-use super::atomic::{resolve_links, Temporary};
+
+use super::atomic::{resolve_links, write_atomic, Temporary};
 use super::guard::{OverwritesInput, ReadFiles};
 use crate::model::parameters::{self, Edit, Parameter};
 use crate::model::yaml_index::YamlIndex;
@@ -549,4 +550,167 @@ pub fn joint_read_files(problem: &JointProblem) -> ReadFiles {
         }
     }
     read
+}
+
+/// One parameter in the joint fit's report.
+#[derive(Debug, serde::Serialize)]
+struct ParamRow<'a> {
+    paths: &'a [String],
+    postures: Vec<&'a str>,
+    specific_to: Option<&'a str>,
+    lower: f64,
+    upper: f64,
+    bound_source: &'a str,
+    start: f64,
+    fitted: f64,
+    at_bound: &'static str,
+}
+
+/// One term in the joint fit's report.
+#[derive(Debug, serde::Serialize)]
+struct TermRow<'a> {
+    role: &'static str,
+    posture: &'a str,
+    term: String,
+    weight: f64,
+    range_weight: Option<f64>,
+    before: &'a TermValue,
+    after: &'a TermValue,
+}
+
+fn term_rows<'a>(
+    problem: &'a JointProblem,
+    report: &'a JointReport,
+) -> Vec<TermRow<'a>> {
+    let names = problem.posture_names();
+    let row = |role, t: &'a Term, before, after| TermRow {
+        role,
+        posture: names[t.posture],
+        term: t.label(),
+        weight: t.weight,
+        range_weight: match &t.kind {
+            JointTermKind::Dataset { range, .. } => *range,
+            JointTermKind::Target(_) => None,
+        },
+        before,
+        after,
+    };
+    let fitted = problem.terms.iter().enumerate().map(|(k, t)| {
+        row("fitted", t, &report.before.terms[k], &report.after.terms[k])
+    });
+    let held = problem.held_out.iter().enumerate().map(|(k, t)| {
+        row("held_out", t, &report.before.held_out[k], &report.after.held_out[k])
+    });
+    fitted.chain(held).collect()
+}
+
+fn param_rows<'a>(problem: &'a JointProblem, report: &JointReport) -> Vec<ParamRow<'a>> {
+    let names = problem.posture_names();
+    problem
+        .params
+        .iter()
+        .enumerate()
+        .map(|(j, p)| ParamRow {
+            paths: &p.spec.paths,
+            postures: p.applies.iter().map(|(i, _)| names[*i]).collect(),
+            specific_to: p.spec.posture.as_deref(),
+            lower: p.spec.lo,
+            upper: p.spec.hi,
+            bound_source: &p.spec.source,
+            start: report.initial[j],
+            fitted: report.values[j],
+            at_bound: p.at_bound(report.values[j]).trim().trim_matches(['(', ')']),
+        })
+        .collect()
+}
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+fn opt(v: Option<f64>) -> String {
+    v.map(|v| format!("{v:e}")).unwrap_or_default()
+}
+
+/// Writes the joint fit's report beside the fitted postures, atomically: `fit-report.json` (everything),
+/// `fit-parameters.csv` and `fit-terms.csv`. Returns the three paths.
+pub fn write_joint_report(
+    problem: &JointProblem,
+    report: &JointReport,
+    outputs: &[PathBuf],
+    command_line: &str,
+) -> Result<Vec<PathBuf>, FittedPostureError> {
+    let dir = &problem.spec.output.dir;
+    let params = param_rows(problem, report);
+    let terms = term_rows(problem, report);
+    let json = serde_json::json!({
+        "spec": problem.spec.file,
+        "command": command_line,
+        "postures": problem.posture_names(),
+        "outputs": outputs,
+        "parameters": params,
+        "terms": terms,
+        "starts": report.starts,
+        "best": report.best,
+        "cost_before": report.before.cost,
+        "cost_after": report.after.cost,
+        "evaluations": report.evaluations,
+        "seconds": report.seconds,
+        "seed": problem.spec.seed,
+        "max_iters": problem.spec.max_iters,
+    });
+    let mut pcsv = String::from(
+        "paths,postures,specific_to,lower,upper,bound_source,start,fitted,at_bound\n",
+    );
+    for p in &params {
+        pcsv.push_str(&format!(
+            "{},{},{},{:e},{:e},{},{:e},{:e},{}\n",
+            csv_field(&p.paths.join(";")),
+            csv_field(&p.postures.join(";")),
+            p.specific_to.unwrap_or(""),
+            p.lower,
+            p.upper,
+            csv_field(p.bound_source),
+            p.start,
+            p.fitted,
+            p.at_bound
+        ));
+    }
+    let mut tcsv = String::from(
+        "role,posture,term,weight,range_weight,relative_rms_before,relative_rms_after,within_range_before,within_range_after,cost_before,cost_after\n",
+    );
+    for t in &terms {
+        let rel = |v: &TermValue| if v.relative_rms.is_nan() { String::new() } else { format!("{:e}", v.relative_rms) };
+        tcsv.push_str(&format!(
+            "{},{},{},{},{},{},{},{},{},{:e},{:e}\n",
+            t.role,
+            csv_field(t.posture),
+            csv_field(&t.term),
+            t.weight,
+            opt(t.range_weight),
+            rel(t.before),
+            rel(t.after),
+            opt(t.before.within_range),
+            opt(t.after.within_range),
+            t.before.cost,
+            t.after.cost
+        ));
+    }
+    let files = [
+        ("fit-report.json", serde_json::to_string_pretty(&json).unwrap_or_default() + "\n"),
+        ("fit-parameters.csv", pcsv),
+        ("fit-terms.csv", tcsv),
+    ];
+    let mut written = Vec::new();
+    for (name, text) in files {
+        let path = dir.join(name);
+        write_atomic(&path, |w| w.write_all(text.as_bytes()))
+            .map_err(|source| write_error(&path, source))?;
+        written.push(path);
+    }
+    Ok(written)
 }

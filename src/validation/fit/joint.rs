@@ -291,6 +291,10 @@ impl JointProblem {
         plan: &Plan,
         with_held_out: bool,
     ) -> Result<Vec<(bool, usize, TermValue)>, EvaluationError> {
+        let used = |list: &[Term]| list.iter().any(|t| t.posture == p);
+        if !(used(&self.terms) || with_held_out && used(&self.held_out)) {
+            return Ok(Vec::new()); // a posture without terms here costs nothing to skip
+        }
         let sys = System::new(model)?;
         let lin = linearise(&sys);
         let features = if plan.features {

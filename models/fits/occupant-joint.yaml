@@ -1,0 +1,76 @@
+# Joint fit of the 14-DoF occupant (models/occupant-14dof-male.urdf) in four postures to the curve datasets
+# of data/biodynamics/curves (docs/fit.md, "Joint fits"). Run:
+#   seatdyn fit --spec models/fits/occupant-joint.yaml --output-dir target/fits/occupant-joint
+# Paths are relative to this file. To change the parameter list (e.g. when new tissue elements land), edit
+# `shared:` / `specific:`; each entry needs `bounds` and their `source` (a reference, or ASSUMED with why).
+# Bounds are in SI (N/m, N s/m for couplings and prismatic joints; N m/rad, N m s/rad for revolute joints).
+# The published values quoted below are those of models/tools/published.py (Liang & Chiang 2008 Tables 4
+# and 5); Wei & Griffin (1998) is the occupant's start value (models/tools/occupant.py). No offline source
+# gives a population range for these lumped elements, so every range is ours, set to span those values.
+postures:
+  - ../../postures/erect-no-backrest.yaml
+  - ../../postures/normal-no-backrest.yaml
+  - ../../postures/normal-backrest-vertical.yaml
+  - ../../postures/normal-backrest-20.yaml
+
+# Set in every posture that has the path (here: all four).
+shared:
+  - path: couplings.ischial.normal.stiffness
+    bounds: [2.0e4, 1.5e5]
+    source: "ASSUMED range spanning published buttock vertical stiffness: Cho & Yoon 2001 36 kN/m (Liang & Chiang 2008 Table 4), Wei & Griffin 1998 42.9 kN/m, Liang & Chiang 2008 Table 5 kv2 151.6 kN/m"
+  - path: couplings.ischial.normal.damping
+    bounds: [200, 1.0e4]
+    source: "ASSUMED range spanning Wei & Griffin 1998 721 N s/m and Liang & Chiang 2008 Table 5 cv1 8010 N s/m"
+  - path: couplings.thigh.normal.stiffness
+    bounds: [1.0e4, 1.5e5]
+    source: "ASSUMED range spanning Liang & Chiang 2008 Table 5 kv1 16.7 kN/m and Cho & Yoon 2001 kv1 36 kN/m (Table 4)"
+  - path: couplings.thigh.normal.damping
+    bounds: [50, 1.0e4]
+    source: "ASSUMED range spanning Wei & Griffin 1998 721 N s/m and Liang & Chiang 2008 Table 5 cv1 8010 N s/m"
+  - path: joints.visc_z.stiffness
+    bounds: [5.0e3, 1.0e5]
+    source: "ASSUMED range spanning the occupant's 5 kN/m start and Liang & Chiang 2008 Table 5 kv5 18.4 kN/m (viscera)"
+  - path: joints.visc_z.damping
+    bounds: [20, 3000]
+    source: "ASSUMED (no offline source for viscera damping; Liang & Chiang's cv5 0.4 N s/m is implausible, models/published/README.md)"
+  - path: joints.lumbar_axial.stiffness
+    bounds: [3.0e4, 5.0e5]
+    source: "ASSUMED range around Liang & Chiang 2008 Table 5 k1 72 kN/m and k3 46.3 kN/m (axial trunk springs)"
+  - path: [joints.lumbar.stiffness, joints.thoracic.stiffness]
+    bounds: [150, 1.0e4]
+    source: "ASSUMED; lower bound above the trunk's gravity stiffness m g l ~ 100 N m/rad (occupant.py); Liang & Chiang 2008 Table 5 kR 22-915 N m/rad"
+
+# Set in one posture only.
+specific:
+  - posture: normal-backrest-vertical
+    path: [couplings.lumbar_back.normal.stiffness, couplings.thoracic_back.normal.stiffness]
+    bounds: [2.0e3, 1.0e5]
+    source: "ASSUMED range spanning back-backrest stiffness of Liang & Chiang 2008 Table 5 kh3 17.2 kN/m, kh5 25 kN/m and Cho & Yoon 2001 kh3 20.2 kN/m"
+  - posture: normal-backrest-vertical
+    path: [couplings.lumbar_back.normal.damping, couplings.thoracic_back.normal.damping]
+    bounds: [50, 3000]
+    source: "ASSUMED range spanning Liang & Chiang 2008 Table 5 ch3 334.5 N s/m and Cho & Yoon 2001 ch3 446 N s/m"
+
+# The cost: weight x (relative rms of |H| over the dataset's points in 0.5-20 Hz)^2, plus range x (relative rms
+# of |H| outside [lower, upper])^2. AM datasets with body_mass_kg are compared with the model mass-scaled.
+terms:
+  - {posture: erect-no-backrest, dataset: ../../data/biodynamics/curves/boileau-wu-rakheja-1998-idealised-am.csv, weight: 1, range: 1}
+  - {posture: erect-no-backrest, dataset: ../../data/biodynamics/curves/boileau-wu-rakheja-1998-idealised-stht.csv, weight: 1, range: 1}
+  - {posture: normal-no-backrest, dataset: ../../data/biodynamics/curves/fairley-griffin-1989-1dof-normalised-am.csv, weight: 1}
+  - {posture: normal-no-backrest, dataset: ../../data/biodynamics/curves/wang-rakheja-boileau-2004-nvf-am.csv, weight: 1}
+  - {posture: normal-backrest-vertical, dataset: ../../data/biodynamics/curves/wang-rakheja-boileau-2004-bvf-am.csv, weight: 1}
+  # No curve of the 20 deg backrest posture is offline: it enters through the static apparent-mass target
+  # (targets.yaml, static_apparent_mass) and takes the shared values.
+  - {posture: normal-backrest-20, target: am_static, weight: 1}
+
+# Evaluated before and after, never in the cost.
+held_out:
+  - {posture: normal-backrest-vertical, target: am_static}
+  - {posture: normal-no-backrest, target: stht_peak_hz=5.0}
+
+starts: 4
+seed: 1
+max_iters: 400
+output:
+  dir: ../../target/fits/occupant-joint
+  suffix: -joint
