@@ -70,7 +70,8 @@ held_out:
 
 starts: 4
 seed: 1
-max_iters: 400
+max_iters: 1000
 output:
   dir: ../../target/fits/occupant-joint
-  suffix: -joint
+  # suffix: -joint   # appended to file stems and `name:`; leave it out so that `seatdyn validate` compares
+  #                  # the fitted postures with the curves (their sidecars name the postures)

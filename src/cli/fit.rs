@@ -267,8 +267,11 @@ fn print_joint_summary(problem: &JointProblem, r: &JointReport) -> anyhow::Resul
         let label = t.label();
         let label = label.rsplit('/').next().unwrap_or(&label).to_string();
         let rms = if b.relative_rms.is_nan() {
-            let r: Vec<String> = a.residuals.iter().map(|x| format!("{x:+.2e}")).collect();
-            format!("residuals {}", r.join(", "))
+            let r = |v: &TermValue| {
+                let r: Vec<String> = v.residuals.iter().map(|x| format!("{x:+.2e}")).collect();
+                r.join(", ")
+            };
+            format!("{} -> {}", r(b), r(a))
         } else {
             format!("{:.4} -> {:.4}", b.relative_rms, a.relative_rms)
         };

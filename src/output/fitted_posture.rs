@@ -351,8 +351,11 @@ fn term_line(t: &Term, names: &[&str], before: &TermValue, after: &TermValue) ->
         _ => String::new(),
     };
     let values = if before.relative_rms.is_nan() {
-        let r: Vec<String> = after.residuals.iter().map(|x| format!("{x:+.4e}")).collect();
-        format!("residuals {}", r.join(", "))
+        let r = |v: &TermValue| {
+            let r: Vec<String> = v.residuals.iter().map(|x| format!("{x:+.4e}")).collect();
+            r.join(", ")
+        };
+        format!("residuals {} -> {}", r(before), r(after))
     } else {
         let within = match (before.within_range, after.within_range) {
             (Some(a), Some(b)) => format!(", within range {:.0} % -> {:.0} %", 100.0 * a, 100.0 * b),

@@ -220,7 +220,7 @@ impl FitSpec {
             .postures
             .iter()
             .enumerate()
-            .map(|(i, p)| (dir.join(p), at(format!("postures.{i}"))))
+            .map(|(i, p)| (clean(&dir.join(p)), at(format!("postures.{i}"))))
             .collect();
         let params = |list: &[RawParam], key: &str, specific: bool| {
             list.iter()
@@ -250,7 +250,7 @@ impl FitSpec {
             seed: raw.seed,
             max_iters: raw.max_iters,
             output: OutputSpec {
-                dir: dir.join(&raw.output.dir),
+                dir: clean(&dir.join(&raw.output.dir)),
                 suffix: raw.output.suffix.filter(|s| !s.is_empty()),
             },
             file,
@@ -309,7 +309,7 @@ fn param(p: &RawParam, at: SpecLine, specific: bool) -> Result<ParamSpec, LoadEr
 fn term(t: &RawTerm, at: SpecLine, dir: &Path) -> Result<TermSpec, LoadError> {
     let source = match (&t.dataset, &t.target, t.range) {
         (Some(d), None, range) => TermSource::Dataset {
-            path: dir.join(d),
+            path: clean(&dir.join(d)),
             range,
         },
         (None, Some(x), None) => TermSource::Target(x.clone()),
@@ -340,4 +340,26 @@ fn term(t: &RawTerm, at: SpecLine, dir: &Path) -> Result<TermSpec, LoadError> {
         weight: t.weight,
         at,
     })
+}
+
+/// `path` with `a/..` pairs removed lexically (`models/fits/../../data/x.csv` is `data/x.csv`), so reports
+/// and provenance name files as a reader would; a leading `..` stays.
+fn clean(path: &Path) -> PathBuf {
+    use std::path::Component;
+    let mut out = PathBuf::new();
+    for c in path.components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir
+                if matches!(out.components().next_back(), Some(Component::Normal(_))) =>
+            {
+                out.pop();
+            }
+            c => out.push(c),
+        }
+    }
+    if out.as_os_str().is_empty() {
+        out.push(".");
+    }
+    out
 }
