@@ -4,6 +4,12 @@
 # every spring carry their provenance in the comments; ASSUMED = no offline source and no fit target.
 # Laboratory platform: seat pan, backrest, footrest (and wheel) all move with the `seat` channel, as in
 # the apparent-mass studies the validation targets come from (feet on a footrest moving with the seat).
+# Springs fitted jointly (models/fits/occupant-joint.yaml) against
+#   dataset:data/biodynamics/curves/boileau-wu-rakheja-1998-idealised-stht.csv (erect-no-backrest),
+#   dataset:data/biodynamics/curves/wang-rakheja-boileau-2004-nvf-am.csv (normal-no-backrest),
+#   dataset:data/biodynamics/curves/wang-rakheja-boileau-2004-bvf-am.csv (normal-backrest-vertical)
+#   and the static apparent mass of four postures; Boileau et al.'s apparent mass and the Fairley & Griffin
+#   1-DoF curve were held out (validation only).
 schema: 1
 name: normal-backrest-20
 description: Normal trunk against a backrest reclined 20 deg from vertical, hands in lap
@@ -24,13 +30,13 @@ pose:                             # deg, from the segment orientations of this p
   shoulder: 5.2196
   elbow: -47.1383
 joints:
-  lumbar_axial:  { stiffness: 150000, damping: 1200 }   # ASSUMED (axial spine and trunk tissue; order of lumped seated models)
-  lumbar:        { stiffness: 1500, damping: 40 }   # ASSUMED (passive lumbar pitch; must exceed the trunk's gravity stiffness m g l ~ 100 N m/rad)
-  thoracic:      { stiffness: 1500, damping: 40 }   # ASSUMED equal to the lumbar pitch stiffness per radian (same passive trunk tissue)
+  lumbar_axial:  { stiffness: 414925, damping: 1200 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; command and results in models/README.md); damping ASSUMED
+  lumbar:        { stiffness: 426.187, damping: 40 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; command and results in models/README.md) (tied to thoracic; above the trunk's gravity stiffness m g l ~ 100 N m/rad); damping ASSUMED
+  thoracic:      { stiffness: 426.187, damping: 40 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; command and results in models/README.md) (tied to lumbar); damping ASSUMED
   visc_x:        { stiffness: 5000, damping: 100 }   # ASSUMED (fore-aft suspension of the viscera, about 5 Hz)
-  visc_z:        { stiffness: 32288.1, damping: 100 }   # stiffness FITTED by `seatdyn fit` against am_normalised_1dof (Fairley & Griffin 1989: 1-DoF f0 5 Hz, zeta 0.475) and stht_peak_hz=5 (Boileau & Rakheja 1998) on normal-no-backrest, all other values as below (command in models/README.md); damping ASSUMED
-  neck:          { stiffness: 300, damping: 8 }   # ASSUMED (placeholder of the order of published passive neck stiffness; no offline source)
-  head:          { stiffness: 300, damping: 8 }   # ASSUMED equal to the neck
+  visc_z:        { stiffness: 13053.1, damping: 128.911 }   # FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; command and results in models/README.md)
+  neck:          { stiffness: 305.992, damping: 8 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; command and results in models/README.md) (tied to head); damping ASSUMED
+  head:          { stiffness: 305.992, damping: 8 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; command and results in models/README.md) (tied to neck); damping ASSUMED
   hip:           { stiffness: 500, damping: 20 }   # ASSUMED (passive hip; the thighs also rest on the seat)
   knee:          { stiffness: 500, damping: 20 }   # ASSUMED (passive knee; the feet also rest on the floor)
   shoulder:      { stiffness: 50, damping: 2 }   # ASSUMED (relaxed shoulder; the hands rest in the lap or on the wheel)
@@ -43,19 +49,19 @@ couplings:
   - name: ischial
     a: { link: pelvis, point: [0.00000, 0.0, -0.09000] }
     b: { support: seat_pan }
-    # normal: FITTED by `seatdyn fit` against am_normalised_1dof (Fairley & Griffin 1989: 1-DoF f0 5 Hz, zeta 0.475) and stht_peak_hz=5 (Boileau & Rakheja 1998) on normal-no-backrest, all other values as below (command in models/README.md), from the start value of Wei & Griffin (1998) J Sound Vib 212:855 (42.9 kN/m, 721 N s/m); shear ASSUMED
-    # normal: standard-linear-solid chain with a slip damper in `series` (see models/tools/occupant.py); ASSUMED start values
-    # pitch: buttock pressure distribution (Winkler patch k L^2/12), ASSUMED start value
-    normal: { stiffness: 51480.8, damping: 2388.91, series: { stiffness: 80000, damping: 25000, slip_force: 50 } }
+    # normal k1, c1: FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; command and results in models/README.md) (first start: Wei & Griffin (1998) J Sound Vib 212:855, 42.9 kN/m, 721 N s/m); shear ASSUMED
+    # normal: standard-linear-solid chain with a slip damper in `series` (see models/tools/occupant.py); series damping (the slip damper's small-amplitude slope) FITTED jointly (models/fits/occupant-joint.yaml); series stiffness and slip_force FITTED by the softening search against Fairley & Griffin (1989) (models/README.md)
+    # pitch: buttock pressure distribution (Winkler patch k L^2/12), FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; command and results in models/README.md)
+    normal: { stiffness: 128366, damping: 2238.08, series: { stiffness: 45000, damping: 9505.42, slip_force: 80 } }
     shear:  { stiffness: 20000, damping: 400 }
-    pitch:  { stiffness: 300, damping: 10 }
+    pitch:  { stiffness: 1692.22, damping: 37.6655 }
     unilateral: true
   - name: thigh
     a: { link: thighs, point: [0.23221, 0.0, -0.09000] }
     b: { support: seat_pan }
-    # ASSUMED equal to the ischial start value (same tissue range); shear ASSUMED
-    # normal: standard-linear-solid chain with a slip damper in `series` (see models/tools/occupant.py); ASSUMED start values
-    normal: { stiffness: 42900, damping: 721, series: { stiffness: 80000, damping: 25000, slip_force: 50 } }
+    # normal k1, c1: FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; command and results in models/README.md); shear ASSUMED
+    # normal: standard-linear-solid chain with a slip damper in `series` (see models/tools/occupant.py); series damping (the slip damper's small-amplitude slope) FITTED jointly (models/fits/occupant-joint.yaml); series stiffness and slip_force FITTED by the softening search against Fairley & Griffin (1989) (models/README.md)
+    normal: { stiffness: 40196.8, damping: 2951.32, series: { stiffness: 45000, damping: 9505.42, slip_force: 80 } }
     shear:  { stiffness: 10000, damping: 200 }
     unilateral: true
   - name: feet
@@ -68,18 +74,18 @@ couplings:
   - name: lumbar_back
     a: { link: abdomen, point: [-0.11000, 0.0, 0.10775] }
     b: { support: backrest }
-    # ASSUMED (back tissue on a rigid backrest; no offline source)
-    # shear: back tissue in series with a viscous slip interface (no static share)
-    normal: { stiffness: 20000, damping: 400 }
-    shear:  { stiffness: 5000, damping: 100, series: { stiffness: 0, damping: 1000 } }
+    # normal stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; command and results in models/README.md) (tied to thoracic_back); damping and shear ASSUMED
+    # shear: back tissue in series with a viscous slip interface (no static share); its damping FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; command and results in models/README.md) (at the lower bound: the fit wants no vertical force through a vertical backrest)
+    normal: { stiffness: 3723.08, damping: 400 }
+    shear:  { stiffness: 5000, damping: 100, series: { stiffness: 0, damping: 20.0005 } }
     unilateral: true
   - name: thoracic_back
     a: { link: thorax, point: [-0.11000, 0.0, 0.08535] }
     b: { support: backrest }
-    # ASSUMED equal to lumbar_back
-    # shear: back tissue in series with a viscous slip interface (no static share)
-    normal: { stiffness: 20000, damping: 400 }
-    shear:  { stiffness: 5000, damping: 100, series: { stiffness: 0, damping: 1000 } }
+    # as lumbar_back (tied)
+    # shear: as lumbar_back (tied)
+    normal: { stiffness: 3723.08, damping: 400 }
+    shear:  { stiffness: 5000, damping: 100, series: { stiffness: 0, damping: 20.0005 } }
     unilateral: true
   - name: hands_lap
     a: { link: forearms, point: [0.00000, 0.0, -0.33700] }

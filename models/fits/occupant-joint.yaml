@@ -13,7 +13,10 @@ postures:
   - ../../postures/normal-backrest-vertical.yaml
   - ../../postures/normal-backrest-20.yaml
 
-# Set in every posture that has the path (here: all four).
+# Set in every posture that has the path. The tissue contacts are standard-linear-solid chains
+# (models/tools/occupant.py): the element's own k1, c1 and, in series, a spring ks parallel to a slip damper
+# whose small-amplitude slope cs is fitted here (the linear model sees cs; the slip force and ks are set by the
+# softening search afterwards, models/README.md).
 shared:
   - path: couplings.ischial.normal.stiffness
     bounds: [2.0e4, 1.5e5]
@@ -27,6 +30,15 @@ shared:
   - path: couplings.thigh.normal.damping
     bounds: [50, 1.0e4]
     source: "ASSUMED range spanning Wei & Griffin 1998 721 N s/m and Liang & Chiang 2008 Table 5 cv1 8010 N s/m"
+  - path: [couplings.ischial.normal.series.damping, couplings.thigh.normal.series.damping]
+    bounds: [2.0e3, 2.0e5]
+    source: "ASSUMED: the slip damper's small-amplitude slope; from a tenth to ten times the stiffest tissue's k/omega at 5 Hz (a damper that barely sticks to one that is rigid)"
+  - path: couplings.ischial.pitch.stiffness
+    bounds: [20, 2000]
+    source: "Winkler patch estimate k L^2/12 of the buttock contact: 20-150 kN/m over 0.1-0.4 m (models/tools/occupant.py)"
+  - path: couplings.ischial.pitch.damping
+    bounds: [1, 500]
+    source: "ASSUMED: the pitch patch's damping, c L^2/12 with the normal damping range above over 0.1-0.4 m"
   - path: joints.visc_z.stiffness
     bounds: [5.0e3, 1.0e5]
     source: "ASSUMED range spanning the occupant's 5 kN/m start and Liang & Chiang 2008 Table 5 kv5 18.4 kN/m (viscera)"
@@ -39,39 +51,37 @@ shared:
   - path: [joints.lumbar.stiffness, joints.thoracic.stiffness]
     bounds: [150, 1.0e4]
     source: "ASSUMED; lower bound above the trunk's gravity stiffness m g l ~ 100 N m/rad (occupant.py); Liang & Chiang 2008 Table 5 kR 22-915 N m/rad"
-
-# Set in one posture only.
-specific:
-  - posture: normal-backrest-vertical
-    path: [couplings.lumbar_back.normal.stiffness, couplings.thoracic_back.normal.stiffness]
+  - path: [joints.neck.stiffness, joints.head.stiffness]
+    bounds: [50, 3000]
+    source: "ASSUMED range spanning Liang & Chiang 2008 Table 5 kR4 915 N m/rad (C7) and the occupant's 300 N m/rad"
+  - path: [couplings.lumbar_back.shear.series.damping, couplings.thoracic_back.shear.series.damping]
+    bounds: [20, 2.0e4]
+    source: "ASSUMED: the viscous slip interface of the back on the backrest, from creeping at every frequency to sticking above 0.5 Hz"
+  - path: [couplings.lumbar_back.normal.stiffness, couplings.thoracic_back.normal.stiffness]
     bounds: [2.0e3, 1.0e5]
     source: "ASSUMED range spanning back-backrest stiffness of Liang & Chiang 2008 Table 5 kh3 17.2 kN/m, kh5 25 kN/m and Cho & Yoon 2001 kh3 20.2 kN/m"
-  - posture: normal-backrest-vertical
-    path: [couplings.lumbar_back.normal.damping, couplings.thoracic_back.normal.damping]
-    bounds: [50, 3000]
-    source: "ASSUMED range spanning Liang & Chiang 2008 Table 5 ch3 334.5 N s/m and Cho & Yoon 2001 ch3 446 N s/m"
 
 # The cost: weight x (relative rms of |H| over the dataset's points in 0.5-20 Hz)^2, plus range x (relative rms
 # of |H| outside [lower, upper])^2. AM datasets with body_mass_kg are compared with the model mass-scaled.
+# Fitted: the seat-to-head transmissibility of the erect posture (Boileau et al.) and the apparent masses of the
+# normal posture with and without a vertical backrest (Wang et al.), plus the static apparent mass everywhere.
 terms:
-  - {posture: erect-no-backrest, dataset: ../../data/biodynamics/curves/boileau-wu-rakheja-1998-idealised-am.csv, weight: 1, range: 1}
   - {posture: erect-no-backrest, dataset: ../../data/biodynamics/curves/boileau-wu-rakheja-1998-idealised-stht.csv, weight: 1, range: 1}
-  - {posture: normal-no-backrest, dataset: ../../data/biodynamics/curves/fairley-griffin-1989-1dof-normalised-am.csv, weight: 1}
   - {posture: normal-no-backrest, dataset: ../../data/biodynamics/curves/wang-rakheja-boileau-2004-nvf-am.csv, weight: 1}
   - {posture: normal-backrest-vertical, dataset: ../../data/biodynamics/curves/wang-rakheja-boileau-2004-bvf-am.csv, weight: 1}
-  # No curve of the 20 deg backrest posture is offline: it enters through the static apparent-mass target
-  # (targets.yaml, static_apparent_mass) and takes the shared values.
+  - {posture: erect-no-backrest, target: am_static, weight: 1}
+  - {posture: normal-no-backrest, target: am_static, weight: 1}
+  - {posture: normal-backrest-vertical, target: am_static, weight: 1}
   - {posture: normal-backrest-20, target: am_static, weight: 1}
 
-# Evaluated before and after, never in the cost.
+# Evaluated before and after, never in the cost: the apparent mass of the erect posture (Boileau et al.), a
+# posture whose apparent mass was never fitted, and the Fairley & Griffin 1-DoF shape.
 held_out:
-  - {posture: normal-backrest-vertical, target: am_static}
-  - {posture: normal-no-backrest, target: stht_peak_hz=5.0}
+  - {posture: erect-no-backrest, dataset: ../../data/biodynamics/curves/boileau-wu-rakheja-1998-idealised-am.csv, range: 1}
+  - {posture: normal-no-backrest, dataset: ../../data/biodynamics/curves/fairley-griffin-1989-1dof-normalised-am.csv}
 
 starts: 4
 seed: 1
 max_iters: 1000
 output:
   dir: ../../target/fits/occupant-joint
-  # suffix: -joint   # appended to file stems and `name:`; leave it out so that `seatdyn validate` compares
-  #                  # the fitted postures with the curves (their sidecars name the postures)

@@ -203,14 +203,16 @@ def urdf(body_path, name, pregnant=False):
 FIT = ("FITTED by `seatdyn fit` against am_normalised_1dof (Fairley & Griffin 1989: 1-DoF f0 5 Hz, zeta 0.475) "
        "and stht_peak_hz=5 (Boileau & Rakheja 1998) on normal-no-backrest, all other values as below "
        "(command in models/README.md)")
+JOINT_FIT = ("FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources "
+             "in that file; command and results in models/README.md)")
 JOINTS = {
-    "lumbar_axial": (1.5e5, 1.2e3, "ASSUMED (axial spine and trunk tissue; order of lumped seated models)"),
-    "lumbar":       (1.5e3, 40.0, "ASSUMED (passive lumbar pitch; must exceed the trunk's gravity stiffness m g l ~ 100 N m/rad)"),
-    "thoracic":     (1.5e3, 40.0, "ASSUMED equal to the lumbar pitch stiffness per radian (same passive trunk tissue)"),
+    "lumbar_axial": (4.1492525080164766e5, 1.2e3, "stiffness " + JOINT_FIT + "; damping ASSUMED"),
+    "lumbar":       (4.261868530333987e2, 40.0, "stiffness " + JOINT_FIT + " (tied to thoracic; above the trunk's gravity stiffness m g l ~ 100 N m/rad); damping ASSUMED"),
+    "thoracic":     (4.261868530333987e2, 40.0, "stiffness " + JOINT_FIT + " (tied to lumbar); damping ASSUMED"),
     "visc_x":       (5.0e3, 1.0e2, "ASSUMED (fore-aft suspension of the viscera, about 5 Hz)"),
-    "visc_z":       (3.228812e4, 1.0e2, "stiffness " + FIT + "; damping ASSUMED"),
-    "neck":         (3.0e2, 8.0, "ASSUMED (placeholder of the order of published passive neck stiffness; no offline source)"),
-    "head":         (3.0e2, 8.0, "ASSUMED equal to the neck"),
+    "visc_z":       (1.3053090534035287e4, 1.2891081115428966e2, JOINT_FIT),
+    "neck":         (3.0599208904199827e2, 8.0, "stiffness " + JOINT_FIT + " (tied to head); damping ASSUMED"),
+    "head":         (3.0599208904199827e2, 8.0, "stiffness " + JOINT_FIT + " (tied to neck); damping ASSUMED"),
     "hip":          (5.0e2, 20.0, "ASSUMED (passive hip; the thighs also rest on the seat)"),
     "knee":         (5.0e2, 20.0, "ASSUMED (passive knee; the feet also rest on the floor)"),
     "shoulder":     (5.0e1, 2.0, "ASSUMED (relaxed shoulder; the hands rest in the lap or on the wheel)"),
@@ -220,17 +222,21 @@ JOINTS = {
 }
 # Contacts: normal, shear (stiffness, damping) and provenance.
 CONTACTS = {
-    "ischial": ((5.148081e4, 2.388907e3), (2.0e4, 400.0),
-                "normal: " + FIT + ", from the start value of Wei & Griffin (1998) J Sound Vib 212:855 "
-                "(42.9 kN/m, 721 N s/m); shear ASSUMED"),
-    "thigh": ((4.29e4, 721.0), (1.0e4, 200.0), "ASSUMED equal to the ischial start value (same tissue range); shear ASSUMED"),
+    "ischial": ((1.2836611713068462e5, 2.238084836763197e3), (2.0e4, 400.0),
+                "normal k1, c1: " + JOINT_FIT + " (first start: Wei & Griffin (1998) J Sound Vib 212:855, "
+                "42.9 kN/m, 721 N s/m); shear ASSUMED"),
+    "thigh": ((4.0196819742586464e4, 2.9513230175221715e3), (1.0e4, 200.0), "normal k1, c1: " + JOINT_FIT + "; shear ASSUMED"),
     "feet": ((1.0e5, 1.0e3), (5.0e4, 5.0e2), "ASSUMED (upper end of the soft-tissue range)"),
-    "lumbar_back": ((2.0e4, 4.0e2), (5.0e3, 1.0e2), "ASSUMED (back tissue on a rigid backrest; no offline source)"),
-    "thoracic_back": ((2.0e4, 4.0e2), (5.0e3, 1.0e2), "ASSUMED equal to lumbar_back"),
+    "lumbar_back": ((3.723082181890784e3, 4.0e2), (5.0e3, 1.0e2),
+                    "normal stiffness " + JOINT_FIT + " (tied to thoracic_back); damping and shear ASSUMED"),
+    "thoracic_back": ((3.723082181890784e3, 4.0e2), (5.0e3, 1.0e2), "as lumbar_back (tied)"),
     "hands_lap": ((5.0e3, 5.0e1), (2.0e3, 2.0e1), "ASSUMED (hands resting on the thighs)"),
     "hands_wheel": ((2.0e4, 2.0e2), (2.0e4, 2.0e2), "ASSUMED (a light grip on the wheel rim)"),
 }
 
+SOFT_KS = float(os.environ.get("SEATDYN_SOFT_KS", "4.5e4"))   # set by the softening search (models/README.md)
+SOFT_F = float(os.environ.get("SEATDYN_SOFT_F", "80"))
+BACK_SLIP = 2.000046800981434e1
 # The contacts' laws beyond a linear spring-damper (posture YAML `series`, `pitch`): each names what it models.
 #  * ischial, thigh: buttock and thigh tissue as a standard-linear-solid chain, the element itself (k1, c1) in
 #    series with a spring ks parallel to a slip damper (c_s, slip force F: f = F tanh(c_s v / F)). At small
@@ -245,15 +251,19 @@ CONTACTS = {
 #    weight, as a friction contact on a vertical backrest does (Wang et al. 2004: 57.5 kg at 0.25 Hz with a
 #    vertical backrest against 56.4 kg without), and passes little force at 0.5 Hz.
 SLS_NOTE = ("normal: standard-linear-solid chain with a slip damper in `series` (see models/tools/occupant.py); "
-            "ASSUMED start values")
+            "series damping (the slip damper's small-amplitude slope) " + "FITTED jointly (models/fits/occupant-joint.yaml); "
+            "series stiffness and slip_force FITTED by the softening search against Fairley & Griffin (1989) "
+            "(models/README.md)")
+SLIP = (SOFT_KS, 9.505416970161046e3, SOFT_F)
 CONTACT_LAWS = {
-    "ischial": dict(normal_series=(8.0e4, 2.5e4, 50.0), pitch=(3.0e2, 10.0),
-                    notes=[SLS_NOTE, "pitch: buttock pressure distribution (Winkler patch k L^2/12), ASSUMED start value"]),
-    "thigh": dict(normal_series=(8.0e4, 2.5e4, 50.0), notes=[SLS_NOTE]),
-    "lumbar_back": dict(shear_series=(0.0, 1.0e3, None),
-                        notes=["shear: back tissue in series with a viscous slip interface (no static share)"]),
-    "thoracic_back": dict(shear_series=(0.0, 1.0e3, None),
-                          notes=["shear: back tissue in series with a viscous slip interface (no static share)"]),
+    "ischial": dict(normal_series=SLIP, pitch=(1.6922190035248757e3, 3.766548521986156e1),
+                    notes=[SLS_NOTE, "pitch: buttock pressure distribution (Winkler patch k L^2/12), " + JOINT_FIT]),
+    "thigh": dict(normal_series=SLIP, notes=[SLS_NOTE]),
+    "lumbar_back": dict(shear_series=(0.0, BACK_SLIP, None),
+                        notes=["shear: back tissue in series with a viscous slip interface (no static share); its damping "
+                               + JOINT_FIT + " (at the lower bound: the fit wants no vertical force through a vertical backrest)"]),
+    "thoracic_back": dict(shear_series=(0.0, BACK_SLIP, None),
+                          notes=["shear: as lumbar_back (tied)"]),
 }
 
 
@@ -434,6 +444,12 @@ def posture(name, p, seg, g, s_l, urdf_rel, viscera_mass):
     L.append("# every spring carry their provenance in the comments; ASSUMED = no offline source and no fit target.")
     L.append("# Laboratory platform: seat pan, backrest, footrest (and wheel) all move with the `seat` channel, as in")
     L.append("# the apparent-mass studies the validation targets come from (feet on a footrest moving with the seat).")
+    L.append("# Springs fitted jointly (models/fits/occupant-joint.yaml) against")
+    L.append("#   dataset:data/biodynamics/curves/boileau-wu-rakheja-1998-idealised-stht.csv (erect-no-backrest),")
+    L.append("#   dataset:data/biodynamics/curves/wang-rakheja-boileau-2004-nvf-am.csv (normal-no-backrest),")
+    L.append("#   dataset:data/biodynamics/curves/wang-rakheja-boileau-2004-bvf-am.csv (normal-backrest-vertical)")
+    L.append("#   and the static apparent mass of four postures; Boileau et al.'s apparent mass and the Fairley & Griffin")
+    L.append("#   1-DoF curve were held out (validation only).")
     L.append("schema: 1")
     L.append(f"name: {name}")
     L.append(f"description: {p['desc']}")

@@ -55,7 +55,11 @@ fn a_slip_damper_at_small_amplitude_is_the_linear_model() {
     let (a, b) = (frf(&slip), frf(&linear));
     for i in 0..freqs.len() {
         // The law's slope at zero rate is c: the linearisation is the linear element's, to rounding.
-        assert!((a[i] - b[i]).norm() <= 1e-12 * b[i].norm(), "{} Hz", freqs[i]);
+        assert!(
+            (a[i] - b[i]).norm() <= 1e-12 * b[i].norm(),
+            "{} Hz",
+            freqs[i]
+        );
     }
     // Stepped at 0.002 m/s² the slider moves at micrometres per second, far below F/c = 2 mm/s: the
     // nonlinear body rides on the linear FRF. At 3 m/s² it slips and the response leaves it.
@@ -107,7 +111,10 @@ fn a_slip_damper_dissipates_what_the_seat_puts_in_and_never_generates_energy() {
         work += 0.5 * (w0 + w1) * dt;
         dissipated += 0.5 * (d0 + d1) * dt;
     }
-    assert!(dissipated > 0.0 && work > 0.0, "work {work} J, dissipated {dissipated} J");
+    assert!(
+        dissipated > 0.0 && work > 0.0,
+        "work {work} J, dissipated {dissipated} J"
+    );
     assert!(
         (work - dissipated).abs() < 0.02 * dissipated,
         "work in {work:.5} J vs dissipated {dissipated:.5} J over {periods} periods"
@@ -126,14 +133,28 @@ fn a_damper_in_series_carries_no_static_load() {
         .iter()
         .fold([0.0, 0.0], |a, f| [a[0] + f[0], a[1] + f[1]]);
     assert!(total[0].abs() < 1e-9 * weight, "x: {} N", total[0]);
-    assert!((total[1] - weight).abs() < 1e-9 * weight, "z: {} N vs {weight} N", total[1]);
+    assert!(
+        (total[1] - weight).abs() < 1e-9 * weight,
+        "z: {} N vs {weight} N",
+        total[1]
+    );
     let (q, z) = (&sys.equilibrium, vec![0.0; sys.model.ndof()]);
     let u = vec![0.0; sys.model.inputs.len()];
     let mut e = Evaluation::default();
     let c = Coordinates { q, qd: &z, qdd: &z };
-    sys.evaluate(c, InputMotion { u: &u, ud: &u }, ContactLaw::Bilateral, &mut e);
+    sys.evaluate(
+        c,
+        InputMotion { u: &u, ud: &u },
+        ContactLaw::Bilateral,
+        &mut e,
+    );
     for name in ["lumbar_back", "thoracic_back"] {
-        let c = sys.model.couplings.iter().position(|c| c.name == name).unwrap();
+        let c = sys
+            .model
+            .couplings
+            .iter()
+            .position(|c| c.name == name)
+            .unwrap();
         let shear = e.couplings[c].shear_force;
         assert!(shear.abs() < 1e-6, "{name}: static shear {shear} N");
     }
@@ -143,7 +164,10 @@ fn a_damper_in_series_carries_no_static_load() {
 fn bad_slip_laws_are_refused_with_the_line() {
     let no_damping = sls_posture(Some(40.0)).replace("damping: 20000", "damping: 0");
     let e = crate::bushings::load_error(&no_damping, ONE_MASS_URDF);
-    assert!(e.contains("posture.yaml:12") && e.contains("needs `damping`"), "{e}");
+    assert!(
+        e.contains("posture.yaml:12") && e.contains("needs `damping`"),
+        "{e}"
+    );
     let negative = sls_posture(Some(-1.0));
     let e = crate::bushings::load_error(&negative, ONE_MASS_URDF);
     assert!(e.contains("slip_force -1 must be finite and > 0"), "{e}");

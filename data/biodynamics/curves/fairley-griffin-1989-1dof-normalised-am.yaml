@@ -5,7 +5,7 @@ posture: normal-no-backrest
 input: seat:z
 # normal-no-backrest's buttock and viscera springs were fitted to the same f0 and zeta (the am_normalised_1dof
 # target, models/README.md): this comparison is not independent evidence.
-fitted: true
+fitted: false
 normalised: true
 source: >-
   Fairley & Griffin (1989) J. Biomechanics 22(2):81-94, 1-DoF model of the mean normalised apparent mass
