@@ -12,6 +12,7 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod control;
 pub mod exposure;
 pub mod mechanics;
 pub mod model;

@@ -69,6 +69,11 @@ Roads, methods and outputs: docs/ride.md.")]
   seatdyn merge part1 part2 part3 -o study    # the --report directories of shards 1/3, 2/3, 3/3
 Files: docs/batches.md, docs/ride.md.")]
     Merge(cli::batch::MergeArgs),
+    /// Ziegler–Nichols PID gains of an actuator from its linear closed loop's ultimate gain and period.
+    #[command(after_help = "Example:
+  seatdyn tune postures/vehicles/quarter-car-active.yaml --actuator active --rule classic -o tuned.yaml
+Controllers and the rules: docs/control.md.")]
+    Tune(cli::tune::TuneArgs),
 }
 
 fn main() -> std::process::ExitCode {
@@ -92,6 +97,7 @@ fn main() -> std::process::ExitCode {
         Command::Compare(a) => cli::compare::run(a),
         Command::Ride(a) => cli::ride::run(a),
         Command::Merge(a) => cli::batch::merge(a),
+        Command::Tune(a) => cli::tune::run(a),
     };
     // Output still buffered goes now, so that a full device is reported rather than lost.
     let result = result.and_then(|()| {

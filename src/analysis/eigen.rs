@@ -39,6 +39,14 @@ pub fn state_matrix(lin: &LinearModel) -> Option<DMatrix<f64>> {
     let massless: Vec<usize> = (0..n)
         .filter(|&i| (0..n).all(|j| lin.m[(i, j)] == 0.0 && lin.m[(j, i)] == 0.0))
         .collect();
+    let first_order: Vec<usize> = (0..n)
+        .filter(|&j| (0..n).all(|i| lin.m[(i, j)] == 0.0))
+        .collect();
+    if first_order != massless || lin.m != lin.m.transpose() {
+        // An acceleration feedback (crate::control) puts q̈ into a first-order row or makes M
+        // unsymmetric: the general descriptor form.
+        return descriptor_state_matrix(lin, &first_order);
+    }
     let massive: Vec<usize> = (0..n).filter(|i| !massless.contains(i)).collect();
     let (na, nb) = (massive.len(), massless.len());
     let pick = |m: &DMatrix<f64>, rows: &[usize], cols: &[usize]| {
@@ -79,6 +87,46 @@ pub fn state_matrix(lin: &LinearModel) -> Option<DMatrix<f64>> {
         }
         for ja in 0..na {
             a[(n + ia, n + ja)] = -mc[(ia, ja)];
+        }
+    }
+    Some(a)
+}
+
+/// The state matrix over x = [δq; δq̇_a] of any linear model whose first-order coordinates b (zero
+/// columns of M) may still have q̈_a in their rows: every row reads M_·a v̇_a + C_·b q̇_b = −K δq − C_·a v_a,
+/// one square solve G [v̇_a; q̇_b] = … with G = [M_·a | C_·b]. None when G is singular.
+fn descriptor_state_matrix(lin: &LinearModel, first_order: &[usize]) -> Option<DMatrix<f64>> {
+    let n = lin.ndof();
+    let massive: Vec<usize> = (0..n).filter(|i| !first_order.contains(i)).collect();
+    let na = massive.len();
+    let g = DMatrix::from_fn(n, n, |i, j| {
+        if j < na {
+            lin.m[(i, massive[j])]
+        } else {
+            lin.c[(i, first_order[j - na])]
+        }
+    });
+    let ca = DMatrix::from_fn(n, na, |i, j| lin.c[(i, massive[j])]);
+    let lu = g.lu();
+    let (p, q) = (lu.solve(&lin.k)?, lu.solve(&ca)?);
+    let mut a = DMatrix::zeros(n + na, n + na);
+    for (ia, &i) in massive.iter().enumerate() {
+        a[(i, n + ia)] = 1.0;
+    }
+    // Solution row r: v̇_a for r < na, q̇_b after; the state row it fills.
+    let target = |r: usize| {
+        if r < na {
+            n + r
+        } else {
+            first_order[r - na]
+        }
+    };
+    for r in 0..n {
+        for j in 0..n {
+            a[(target(r), j)] = -p[(r, j)];
+        }
+        for ja in 0..na {
+            a[(target(r), n + ja)] = -q[(r, ja)];
         }
     }
     Some(a)

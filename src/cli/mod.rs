@@ -20,6 +20,7 @@ pub mod frf;
 pub mod modes;
 pub mod ride;
 pub mod simulate;
+pub mod tune;
 pub mod validate;
 
 use std::path::Path;

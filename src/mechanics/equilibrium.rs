@@ -234,7 +234,14 @@ impl System {
                 })
                 .collect(),
         ));
-        let ks = g.transpose() * &k * &g;
+        let mut ks = g.transpose() * &k * &g;
+        // Controller states carry no weight (their controllers are silent in the posture): a unit
+        // stiffness keeps them at 0 in the elastic problem.
+        for (j, dof) in self.model.dofs.iter().enumerate() {
+            if matches!(dof.kind, crate::model::DofKind::Control { .. }) {
+                ks[(j, j)] += 1.0;
+            }
+        }
         let delta = self.solve_supported(&ks, &(-&r))?;
         let e = &g * &delta;
         // Each spring carries k₀·∇δ·Δ (k₀ its stiffness at zero deflection); a nonlinear law reaches that

@@ -198,6 +198,8 @@ pub struct Evaluation<T: Real> {
     pub support_forces: Vec<Vector2<T>>,
     /// Coupling states.
     pub couplings: Vec<CouplingState<T>>,
+    /// Actuator forces F (N, on `a` along b's z axis), in `model.actuators` order.
+    pub actuator_forces: Vec<T>,
 }
 
 /// Motion of a coupling's `b` end: its point, the point's velocity, b's pitch, rotation and angular
@@ -237,6 +239,32 @@ impl System {
         for i in 0..model.couplings.len() {
             let state = self.coupling(i, c, &channels, law, out);
             out.couplings.push(state);
+        }
+        self.actuators(c, &channels, out);
+    }
+
+    /// The actuators' forces and their controllers' state equations ([`crate::control::law`]).
+    fn actuators<T: Real>(
+        &self,
+        c: Coordinates<T>,
+        channels: &[[[T; 3]; 2]],
+        out: &mut Evaluation<T>,
+    ) {
+        use crate::control::law;
+        out.actuator_forces.clear();
+        for act in &self.model.actuators {
+            let b = self.end_motion(law::resolved_end(act), channels, &out.frames);
+            let (pa, va, _) = out.frames[act.a.body].point(act.a.point);
+            let ends = law::Ends {
+                pa,
+                va,
+                pb: b.p,
+                vb: b.v,
+                n: b.rot.z_axis(),
+                omega: b.omega,
+            };
+            let f = law::force(self, act, c, &ends, &out.frames, &mut out.residual);
+            law::apply(self, act, &ends, f, out);
         }
     }
 

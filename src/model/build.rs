@@ -261,12 +261,23 @@ pub(super) fn build(
             .map(|(_, bp, pitch)| (*bp, *pitch))
     };
     let couplings = b.couplings(&find, &supports, &mut dofs)?;
-    // Series nodes start undeflected; `preload` places their rest so the posture is the equilibrium.
+    let sensors = b.sensors(&find)?;
+    let actuators = crate::control::build::actuators(
+        &ActuatorContext {
+            b: &b,
+            find: &find,
+            supports: &supports,
+        },
+        &file.actuators,
+        &sensors,
+        &mut dofs,
+    )?;
+    // Series nodes and controller states start at 0; `preload` places the series rests so the posture
+    // is the equilibrium.
     posture_q.resize(dofs.len(), 0.0);
     let joint_limits = super::limits::of_dofs(&tree, &dofs);
-    let sensors = b.sensors(&find)?;
     b.check_channels_used(&channels, &supports)?;
-    Ok(Model {
+    let mut model = Model {
         name: file.name.clone(),
         description: file.description.clone(),
         posture_file: path.to_path_buf(),
@@ -288,7 +299,41 @@ pub(super) fn build(
         },
         links,
         tables: posture.tables.take(),
-    })
+        actuators,
+    };
+    crate::control::build::place_references(&mut model);
+    Ok(model)
+}
+
+/// What the actuator checks borrow from the loader.
+struct ActuatorContext<'a, 'b> {
+    b: &'a Builder<'b>,
+    find: &'a dyn Fn(&str) -> Option<(BodyPoint, f64)>,
+    supports: &'a [Support],
+}
+
+impl crate::control::build::Context for ActuatorContext<'_, '_> {
+    fn err(&self, key: &str, msg: String) -> LoadError {
+        self.b.p.err(key, msg)
+    }
+
+    fn body_point(
+        &self,
+        key: &str,
+        spec: &super::posture::PointSpec,
+    ) -> Result<BodyPoint, LoadError> {
+        self.b.body_point(key, &spec.link, spec.point, self.find)
+    }
+
+    fn end(
+        &self,
+        key: &str,
+        name: &str,
+        target: &super::posture::TargetSpec,
+    ) -> Result<CouplingEnd, LoadError> {
+        let label = format!("actuator `{name}`");
+        self.b.end(key, &label, target, self.find, self.supports)
+    }
 }
 
 /// Deepest flow nesting accepted before serde_yaml sees the text (see `deep_flow_nesting`).
@@ -1034,7 +1079,20 @@ impl<'a> Builder<'a> {
         find: &dyn Fn(&str) -> Option<(BodyPoint, f64)>,
         supports: &[Support],
     ) -> Result<CouplingEnd, LoadError> {
-        let bkey = format!("{key}.b");
+        let label = format!("coupling `{}`", c.name);
+        self.end(&format!("{key}.b"), &label, &c.b, find, supports)
+    }
+
+    /// A `b` end at `bkey` of the element `name` (`coupling `x``, `actuator `y``).
+    fn end(
+        &self,
+        bkey: &str,
+        name: &str,
+        target: &super::posture::TargetSpec,
+        find: &dyn Fn(&str) -> Option<(BodyPoint, f64)>,
+        supports: &[Support],
+    ) -> Result<CouplingEnd, LoadError> {
+        let c = CouplingView { name, b: target };
         match (&c.b.support, &c.b.link) {
             (Some(s), None) => {
                 let support = supports.iter().position(|x| &x.name == s).ok_or_else(|| {
@@ -1055,7 +1113,7 @@ impl<'a> Builder<'a> {
                 Ok(CouplingEnd::Support { support, point })
             }
             (None, Some(l)) => {
-                let bp = self.body_point(&bkey, l, c.b.point.unwrap_or([0.0; 3]), find)?;
+                let bp = self.body_point(bkey, l, c.b.point.unwrap_or([0.0; 3]), find)?;
                 Ok(CouplingEnd::Body {
                     body: bp.body,
                     point: c.b.point.map(|_| bp.point),
@@ -1064,11 +1122,8 @@ impl<'a> Builder<'a> {
             _ => Err(self
                 .p
                 .err(
-                    &bkey,
-                    format!(
-                        "coupling `{}`: `b` needs exactly one of `support` or `link`",
-                        c.name
-                    ),
+                    bkey,
+                    format!("{}: `b` needs exactly one of `support` or `link`", c.name),
                 )
                 .hint(
                     "e.g. `b: { support: seat_pan }` or `b: { link: thorax, point: [0, 0, 0.1] }`",
@@ -1110,6 +1165,12 @@ impl<'a> Builder<'a> {
         }
         Ok(())
     }
+}
+
+/// A coupling's or actuator's name and `b` end, as [`Builder::end`] reads them.
+struct CouplingView<'a> {
+    name: &'a str,
+    b: &'a super::posture::TargetSpec,
 }
 
 fn unreachable_fixed() -> DofKind {

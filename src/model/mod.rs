@@ -85,6 +85,12 @@ pub enum DofKind {
         /// [`Direction::Z`] (normal) or [`Direction::X`] (shear).
         direction: Direction,
     },
+    /// A controller's internal state (a PID integral or an actuator's lagged force,
+    /// [`crate::control`]): first order, no mass, like a series node.
+    Control {
+        /// The actuator.
+        actuator: usize,
+    },
 }
 
 /// A generalised coordinate.
@@ -110,9 +116,10 @@ impl Dof {
         )
     }
 
-    /// True for a series element's massless node (not a body coordinate).
+    /// True for a first-order coordinate without mass (a series element's node, a controller state):
+    /// not a body coordinate.
     pub fn is_node(&self) -> bool {
-        matches!(self.kind, DofKind::Node { .. })
+        matches!(self.kind, DofKind::Node { .. } | DofKind::Control { .. })
     }
 }
 
@@ -355,6 +362,8 @@ pub struct Model {
     pub tables: Vec<ForceTable>,
     /// Every URDF link name and where its frame is: (body, pose of the link frame in the body frame).
     pub links: Vec<(String, BodyPoint, f64)>,
+    /// Actuators and their controllers ([`crate::control`]).
+    pub actuators: Vec<crate::control::Actuator>,
 }
 
 impl Model {

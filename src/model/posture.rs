@@ -44,6 +44,9 @@ pub struct PostureFile {
     /// How spring preloads are set.
     #[serde(default)]
     pub preload: PreloadSpec,
+    /// Actuators with their controllers (docs/control.md).
+    #[serde(default)]
+    pub actuators: Vec<crate::control::spec::ActuatorSpec>,
 }
 
 /// `root:` block.
