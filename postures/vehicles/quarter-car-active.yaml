@@ -36,10 +36,13 @@ actuators:
     b: { link: wheel }                                        # pushes the body up, the wheel down
     tau: 0.02                                                 # s, ASSUMED actuator lag
     limit: 3000.0                                             # N, ASSUMED force limit
+    # kp, ti, td tuned by seatdyn tune (Ziegler–Nichols no-overshoot rule on the linear closed loop: K_u = 4.216439e4, T_u = 1.161449e-1 s)
     controller:
       type: pid
+      ti: 5.807247e-2
+      td: 3.871498e-2
       sensor: body
       direction: z
       measure: velocity
-      kp: 1000.0
+      kp: 8.432877e3
 preload: hold

@@ -179,3 +179,22 @@ pub fn apply<T: Real>(sys: &System, act: &Actuator, ends: &Ends<T>, f: T, out: &
     }
     out.actuator_forces.push(f);
 }
+
+/// Every actuator's force F (N) at a state (time-domain samples carry q, q̇, q̈ and the inputs).
+pub fn forces_at(
+    sys: &System,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    u: &[f64],
+    ud: &[f64],
+) -> Vec<f64> {
+    let mut out = Evaluation::default();
+    sys.evaluate(
+        Coordinates { q, qd, qdd },
+        crate::mechanics::InputMotion { u, ud },
+        crate::mechanics::ContactLaw::Unilateral,
+        &mut out,
+    );
+    out.actuator_forces
+}

@@ -7,6 +7,7 @@ mod batches;
 mod bushings;
 mod closed_form;
 mod compare;
+mod control;
 mod datasets;
 mod excitation;
 mod fit;
