@@ -444,3 +444,59 @@ fn acceleration_feedback_without_lag_enters_the_mass_matrix_and_its_poles_match(
     let (got, _, _) = sine_response(&sys, 3.0, 1e-3, ContactLaw::Bilateral);
     assert!((got - h).norm() <= 0.01 * h.norm(), "time {got} vs FRF {h}");
 }
+
+/// r.m.s. (spectral, linear model) of the suspension travel z_b − z_w, the passive suspension force and
+/// the actuator force (its lag state) on ISO 8608 class `class` at `speed`. Printed for NOTES/docs by
+/// `cargo test --release --test integration control::travel -- --ignored --nocapture`.
+fn travel_and_force_rms(posture: &str, class: char, speed: f64) -> (f64, f64, f64) {
+    use seatdyn::analysis::road::iso8608::Iso8608;
+    use seatdyn::ride::spectral::{grid, integrate_log};
+    let sys = super::common::system(posture);
+    let lin = linearise(&sys);
+    let road = Iso8608::class(class).unwrap();
+    let freqs = grid(&road, speed, 2001);
+    let lag = sys
+        .model
+        .actuators
+        .first()
+        .and_then(|a| a.lag.map(|l| l.dof));
+    let (mut travel, mut spring, mut act) = (Vec::new(), Vec::new(), Vec::new());
+    for &f in &freqs {
+        let w = 2.0 * std::f64::consts::PI * f;
+        let j = Complex::new(0.0, w);
+        let z = (lin.k.map(|x| Complex::new(x, 0.0)) + lin.c.map(|x| j * x)
+            - lin.m.map(|x| Complex::new(w * w * x, 0.0)))
+        .lu()
+        .solve(&(lin.b_d.map(|x| Complex::new(x, 0.0)) + lin.b_v.map(|x| j * x)))
+        .unwrap();
+        let g = road.temporal(f, speed);
+        let t = z[(0, 0)] - z[(1, 0)];
+        let c = sys.model.couplings[0].normal.damping;
+        travel.push(t.norm_sqr() * g);
+        spring.push((t * (KS + j * c)).norm_sqr() * g);
+        act.push(lag.map_or(0.0, |d| z[(d, 0)].norm_sqr() * g));
+    }
+    (
+        integrate_log(&freqs, &travel).sqrt(),
+        integrate_log(&freqs, &spring).sqrt(),
+        integrate_log(&freqs, &act).sqrt(),
+    )
+}
+
+#[test]
+#[ignore = "a measurement for the docs, not a check"]
+fn travel_and_force_table() {
+    for p in [
+        "postures/vehicles/quarter-car.yaml",
+        ACTIVE,
+        "postures/vehicles/quarter-car-active-skyhook.yaml",
+    ] {
+        for class in ['C', 'D'] {
+            let (t, s, a) = travel_and_force_rms(p, class, 20.0);
+            println!(
+                "{p} {class}: travel {:.2} mm, passive suspension {s:.0} N, actuator {a:.0} N",
+                t * 1e3
+            );
+        }
+    }
+}
