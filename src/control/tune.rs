@@ -205,15 +205,14 @@ pub fn retuned_text(
         let here = idx.find(&full)?;
         (Some(here) != idx.find(&base)).then_some(here)
     };
-    let Some((ctrl_line, _)) = idx.find(&base).filter(|_| own("type").is_some()) else {
+    let (Some((ctrl_line, _)), Some(anchor)) = (idx.find(&base), own("type")) else {
         return Err(format!(
             "cannot find `{base}` written in block style (one key per line)"
         ));
     };
     let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
-    let anchor = own("type").map(|(l, c)| (l, c)).unwrap();
     if anchor.0 == ctrl_line {
-        return Err(format!("`{base}` is written in flow style (`{{ ... }}`); write it one key per line to let `seatdyn tune --write` edit it"));
+        return Err(format!("`{base}` is written in flow style (`{{ ... }}`); write it one key per line to let `seatdyn tune -o` edit it"));
     }
     let values = [("kp", gains.kp), ("ti", gains.ti), ("td", gains.td)];
     let mut inserts = Vec::new();
