@@ -484,7 +484,7 @@ impl<'a> Engine<'a> {
                 ResolvedEnd::Body { body, point } => {
                     let f = frames[body];
                     let (p, v) = f.point(point);
-                    (p, v, f.theta, f.omega)
+                    (p, v, f.theta + spec.b_pitch, f.omega)
                 }
             };
             let pitch = frames[spec.a.body].theta - theta_b - resolved.rest[2];

@@ -311,7 +311,12 @@ impl System {
         let spec = &self.model.couplings[i];
         let resolved = &self.couplings[i];
         let (pa, va, _) = out.frames[spec.a.body].point(spec.a.point);
-        let b = self.end_motion(resolved.end, channels, &out.frames);
+        let mut b = self.end_motion(resolved.end, channels, &out.frames);
+        if spec.b_pitch != 0.0 {
+            // An inclined frame fixed on b's body: its axes turn with the body, offset by b_pitch.
+            b.theta += T::cst(spec.b_pitch);
+            b.rot = Rot2::new(b.theta);
+        }
         let (t, n) = (b.rot.x_axis(), b.rot.z_axis());
         let (d, dd) = (pa - b.p, va - b.v);
         let dn = n.dot(&d) - T::cst(resolved.rest[0]);

@@ -312,7 +312,7 @@ fn check_schema(p: &Posture, text: &str) -> Result<(), LoadError> {
     Ok(())
 }
 
-fn yaml_error(path: &Path, text: &str, e: &serde_yaml::Error) -> LoadError {
+pub(super) fn yaml_error(path: &Path, text: &str, e: &serde_yaml::Error) -> LoadError {
     let msg = e.to_string();
     // serde_yaml appends " at line L column C"; the location is reported separately.
     let msg = msg.split(" at line ").next().unwrap_or(&msg).to_string();
@@ -405,7 +405,7 @@ fn second_document_line(text: &str) -> usize {
 }
 
 /// The first line that mentions the last name of `key` followed by a colon, or 1.
-fn fallback_line(text: &str, key: &str) -> usize {
+pub(super) fn fallback_line(text: &str, key: &str) -> usize {
     let name = key
         .rsplit('.')
         .find(|p| !p.is_empty() && !p.bytes().all(|b| b.is_ascii_digit()))
@@ -981,6 +981,7 @@ impl<'a> Builder<'a> {
                 pitch,
                 series,
                 unilateral: c.unilateral,
+                b_pitch: self.end_pitch(&key, c)?,
             });
         }
         Ok(out)
@@ -1025,6 +1026,27 @@ impl<'a> Builder<'a> {
                 .hint("give `damping` to the element or to its `series` block (an undamped pair in series is one spring of stiffness k1·k2/(k1+k2))"));
         }
         Ok((s.stiffness, s.damping))
+    }
+
+    /// `b.pitch_deg` in radians: only on a link (a support's frame has its own pitch).
+    fn end_pitch(&self, key: &str, c: &super::posture::CouplingSpec) -> Result<f64, LoadError> {
+        let Some(deg) = c.b.pitch_deg else {
+            return Ok(0.0);
+        };
+        let pkey = format!("{key}.b.pitch_deg");
+        if c.b.link.is_none() {
+            return Err(self
+                .p
+                .err(
+                    &pkey,
+                    format!(
+                        "coupling `{}`: `pitch_deg` is for a `b: {{ link: .. }}` end",
+                        c.name
+                    ),
+                )
+                .hint("a support's inclination is its own `pitch_deg` under `supports:`"));
+        }
+        Ok(self.p.number(&pkey, deg, Quantity::Angle)?.to_radians())
     }
 
     fn coupling_end(

@@ -4,6 +4,7 @@
 //! coordinates, springs, supports, couplings, inputs and sensors, all in SI units and the seat frame.
 //! It knows nothing of equilibrium or dynamics (that is [`crate::mechanics`]).
 
+pub mod assembly;
 pub mod error;
 pub mod limits;
 pub mod parameters;
@@ -276,6 +277,10 @@ pub struct Coupling {
     pub series: [Option<Series>; 2],
     /// The normal force cannot pull (time domain only; linear analyses assume contact).
     pub unilateral: bool,
+    /// When `b` is a body: the pitch (rad) of b's axes relative to that body's frame, an inclined frame
+    /// fixed on it (a backrest on a vehicle); 0 for the body's own axes and for a support (whose frame
+    /// has its own pitch).
+    pub b_pitch: f64,
 }
 
 /// An input channel: a rigid motion of the seat frame (x, z, pitch about its origin) applied to its supports.
@@ -362,6 +367,9 @@ impl Model {
     pub fn load(path: impl AsRef<Path>) -> Result<Model, LoadError> {
         let path = path.as_ref();
         let text = read_input(path, "posture")?;
+        if assembly::is_assembly(&text) {
+            return assembly::load(path, &text);
+        }
         build::build(path, &text, urdf::read_urdf)
     }
 

@@ -145,6 +145,9 @@ pub struct TargetSpec {
     pub link: Option<String>,
     /// The point in b's frame; where a's point is in the posture when omitted.
     pub point: Option<[f64; 3]>,
+    /// With `link`: the pitch (degrees) of b's axes on the link, so the coupling's normal is the z axis
+    /// of an inclined frame fixed on it (a backrest on a vehicle's seat); 0 = the link's own axes.
+    pub pitch_deg: Option<f64>,
 }
 
 /// A coupling between a link point and a support or another link.

@@ -118,13 +118,13 @@ pub fn to_mjcf(sys: &System, opts: &MjcfOptions) -> Result<String, MjcfError> {
         // b's axes (seat frame) at the equilibrium.
         let theta_b = match r.end {
             ResolvedEnd::Support { support, .. } => placement.supports[support].pitch,
-            ResolvedEnd::Body { body, .. } => placement.bodies[body].pitch,
+            ResolvedEnd::Body { body, .. } => placement.bodies[body].pitch + c.b_pitch,
         };
         let n = rot(theta_b, [0.0, 1.0]);
         let t = rot(theta_b, [1.0, 0.0]);
         for (tag, axis_local, axis, spring, rest) in [
-            ("n", [0.0, 1.0], n, c.normal, r.rest[0]),
-            ("t", [1.0, 0.0], t, c.shear, r.rest[1]),
+            ("n", rot(c.b_pitch, [0.0, 1.0]), n, c.normal, r.rest[0]),
+            ("t", rot(c.b_pitch, [1.0, 0.0]), t, c.shear, r.rest[1]),
         ] {
             if spring.stiffness == 0.0 && spring.damping == 0.0 {
                 continue;

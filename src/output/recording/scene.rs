@@ -279,7 +279,9 @@ impl<'a> Scene<'a> {
     pub(super) fn end_pitch(&self, p: &Placement, c: usize) -> f64 {
         match self.sys.couplings[c].end {
             ResolvedEnd::Support { support, .. } => p.supports[support].pitch,
-            ResolvedEnd::Body { body, .. } => p.bodies[body].pitch,
+            ResolvedEnd::Body { body, .. } => {
+                p.bodies[body].pitch + self.sys.model.couplings[c].b_pitch
+            }
         }
     }
 
