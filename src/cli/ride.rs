@@ -9,7 +9,8 @@ use seatdyn::output::atomic::write_atomic;
 use seatdyn::output::guard::ReadFiles;
 use seatdyn::output::ride::{self as files, RidePlan};
 use seatdyn::ride::spectral::DEFAULT_POINTS;
-use seatdyn::ride::sweep::{parse_speeds, sweep, RideMethod, Vehicle};
+use seatdyn::analysis::trajectory::Trajectory;
+use seatdyn::ride::sweep::{evaluate_observed, parse_speeds, sweep, RideMethod, Vehicle};
 use seatdyn::ride::RideResult;
 use seatdyn::validation::sensitivity::Shard;
 
@@ -63,7 +64,15 @@ pub struct RideArgs {
     /// The sensor whose vertical a_w the sweep's SVG plots (default: the first).
     #[arg(long, value_name = "SENSOR")]
     pub plot_sensor: Option<String>,
+    /// Write a Rerun recording of a time-domain ride (`.rrd`, atomically; at most 50 frames per simulated
+    /// second): a bare file name goes into `recordings/`, as `simulate --record`. One road and speed.
+    #[arg(long, value_name = "RUN.rrd", conflicts_with = "spectral")]
+    pub record: Option<PathBuf>,
 }
+
+/// The largest frame rate of a ride's recording (Hz): a viewer needs no more, and a 600 s ride at the
+/// step rate would keep 600 000 samples.
+pub const RECORD_RATE_HZ: f64 = 50.0;
 
 /// Runs `seatdyn ride`.
 pub fn run(args: &RideArgs) -> anyhow::Result<()> {
@@ -79,14 +88,25 @@ pub fn run(args: &RideArgs) -> anyhow::Result<()> {
         }
         roads.extend(RoadSpec::parse_list(text)?);
     }
+    let record = args
+        .record
+        .as_deref()
+        .map(super::simulate::recording_path)
+        .transpose()?;
     super::refuse_inputs(
         &read,
-        [&args.json, &args.output]
+        [&args.json, &args.output, &record]
             .into_iter()
             .flatten()
             .map(|p| p.as_path()),
     )?;
     let speeds = parse_speeds(&args.speed).map_err(anyhow::Error::msg)?;
+    if record.is_some() && roads.len() * speeds.len() != 1 {
+        anyhow::bail!(
+            "--record: a recording is of one ride; give one --road and one --speed (this is a sweep of {} rides)",
+            roads.len() * speeds.len()
+        );
+    }
     let method = if args.spectral {
         RideMethod::Spectral {
             points: args.points,
@@ -132,8 +152,13 @@ pub fn run(args: &RideArgs) -> anyhow::Result<()> {
         .context("cannot start the worker threads")?;
     let started = std::time::Instant::now();
     let shard = args.shard.unwrap_or(Shard::ALL);
-    let results =
-        pool.install(|| sweep(&vehicle, &roads, &speeds, method, args.exposure_h, shard))?;
+    let results = match &record {
+        Some(path) => vec![(
+            0,
+            record_ride(&vehicle, &roads[0], speeds[0], method, args.exposure_h, path)?,
+        )],
+        None => pool.install(|| sweep(&vehicle, &roads, &speeds, method, args.exposure_h, shard))?,
+    };
     let elapsed = started.elapsed().as_secs_f64();
     let rows: Vec<String> = results
         .iter()
@@ -170,6 +195,34 @@ pub fn run(args: &RideArgs) -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+/// One time-domain ride whose run is written to the Rerun recording `path`.
+fn record_ride(
+    vehicle: &Vehicle,
+    road: &RoadSpec,
+    speed: f64,
+    method: RideMethod,
+    exposure_h: Option<f64>,
+    path: &std::path::Path,
+) -> anyhow::Result<RideResult> {
+    let RideMethod::Time { dt, .. } = method else {
+        anyhow::bail!("--record: only the time domain has a run to record (drop --spectral)");
+    };
+    let stride = ((1.0 / (RECORD_RATE_HZ * dt)).ceil() as usize).max(1);
+    let mut kept = Trajectory::default();
+    let mut k = 0usize;
+    let result = evaluate_observed(vehicle, road, speed, method, exposure_h, &mut |s| {
+        if k % stride == 0 {
+            kept.samples.push(s.clone());
+        }
+        k += 1;
+    })?;
+    let sys = vehicle.sys;
+    super::write_recording(path, |p| {
+        seatdyn::output::recording::record_trajectory(sys, &kept, p, &sys.model.name)
+    })?;
+    Ok(result)
 }
 
 fn print_summary(r: &RideResult) -> anyhow::Result<()> {
@@ -224,9 +277,17 @@ fn print_summary(r: &RideResult) -> anyhow::Result<()> {
             l.dlc
         )?;
     }
+    if let Some(s) = &r.seat {
+        say!(
+            "  SEAT = a_w(seat_pan) / a_w(floor) = {:.4} / {:.4} = {:.4}",
+            s.seat_pan_a_w,
+            s.floor_a_w,
+            s.seat
+        )?;
+    }
     for (c, f) in r.lift_off.iter().filter(|(_, f)| *f > 0.0) {
         say!(
-            "  note: `{c}` was off the road {:.2} % of the time: the ride is nonlinear, the spectral result does not hold",
+            "  note: `{c}` lost contact {:.2} % of the time: the ride is nonlinear, the spectral result does not hold",
             100.0 * f
         )?;
     }

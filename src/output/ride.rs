@@ -64,7 +64,13 @@ pub fn ride_json(r: &RideResult) -> Value {
             .iter()
             .map(|l| (l.support.clone(), json!({"static_n": l.static_n, "rms_n": l.rms_n, "dlc": l.dlc})))
             .collect::<Map<String, Value>>(),
-        "seat": Value::Null,
+        "seat": r.seat.map_or(Value::Null, |s| json!({
+            "seat": s.seat,
+            "seat_pan_a_w": s.seat_pan_a_w,
+            "floor_a_w": s.floor_a_w,
+            "seat_pan_sensor": crate::ride::SEAT_PAN_SENSOR,
+            "floor_sensor": crate::ride::FLOOR_SENSOR,
+        })),
     })
 }
 

@@ -139,6 +139,39 @@ pub struct Comfort {
     pub category: String,
 }
 
+/// The sensor on the seat pan that SEAT compares with [`FLOOR_SENSOR`] (an assembly's `sensors:`).
+pub const SEAT_PAN_SENSOR: &str = "seat_pan";
+/// The sensor on the floor under the occupant's feet.
+pub const FLOOR_SENSOR: &str = "floor";
+
+/// SEAT, the seat effective amplitude transmissibility: a_w(seat pan, Wk) / a_w(floor, Wk), vertical.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Seat {
+    /// a_w of the seat pan's vertical acceleration, m/s².
+    pub seat_pan_a_w: f64,
+    /// a_w of the floor's, m/s².
+    pub floor_a_w: f64,
+    /// Their ratio (1 = the seat passes the floor's vibration unchanged).
+    pub seat: f64,
+}
+
+/// SEAT from a ride's results when the model has a [`SEAT_PAN_SENSOR`] and a [`FLOOR_SENSOR`] moving
+/// vertically.
+pub fn seat(results: &[SensorResult]) -> Option<Seat> {
+    let a_w = |name: &str| {
+        results
+            .iter()
+            .find(|r| r.sensor == name && r.direction == Direction::Z)
+            .map(|r| r.a_w)
+    };
+    let (pan, floor) = (a_w(SEAT_PAN_SENSOR)?, a_w(FLOOR_SENSOR)?);
+    Some(Seat {
+        seat_pan_a_w: pan,
+        floor_a_w: floor,
+        seat: crate::exposure::seat::seat_from_rms(pan, floor),
+    })
+}
+
 /// A ride's evaluation.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct RideResult {
@@ -163,6 +196,8 @@ pub struct RideResult {
     pub lift_off: Vec<(String, f64)>,
     /// The dynamic load under every wheel.
     pub road_loads: Vec<RoadLoad>,
+    /// SEAT, when the model has a seat pan and a floor sensor (an assembly).
+    pub seat: Option<Seat>,
 }
 
 /// The comfort of every sensor from its results.

@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 use super::time::TimeOptions;
 use super::{Axle, RideError, RideResult};
 use crate::analysis::road::RoadSpec;
+use crate::analysis::trajectory::Sample;
 use crate::analysis::LinearModel;
 use crate::mechanics::System;
 use crate::validation::sensitivity::Shard;
@@ -66,6 +67,18 @@ pub fn evaluate(
     method: RideMethod,
     exposure_h: Option<f64>,
 ) -> Result<RideResult, RideError> {
+    evaluate_observed(vehicle, road, speed, method, exposure_h, &mut |_| {})
+}
+
+/// [`evaluate`], handing every time-domain sample to `observe` (never called by the spectral method).
+pub fn evaluate_observed(
+    vehicle: &Vehicle,
+    road: &RoadSpec,
+    speed: f64,
+    method: RideMethod,
+    exposure_h: Option<f64>,
+    observe: &mut dyn FnMut(&Sample),
+) -> Result<RideResult, RideError> {
     let mut lift_off = Vec::new();
     let road_loads;
     let (sensors, duration, seed, name) = match method {
@@ -88,13 +101,14 @@ pub fn evaluate(
         }
         RideMethod::Time { duration, seed, dt } => {
             let opts = TimeOptions { duration, seed, dt };
-            let r = super::time::ride(
+            let r = super::time::ride_observed(
                 vehicle.sys,
                 &vehicle.lin,
                 &vehicle.axles,
                 road,
                 speed,
                 &opts,
+                observe,
             )?;
             let seed = matches!(road, RoadSpec::Iso8608(_)).then_some(seed);
             lift_off = r.lift_off;
@@ -110,6 +124,7 @@ pub fn evaluate(
         method: name,
         duration_s: duration,
         comfort: super::comfort(&sensors),
+        seat: super::seat(&sensors),
         sensors,
         daily,
         lift_off,

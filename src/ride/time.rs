@@ -13,6 +13,7 @@ use std::f64::consts::PI;
 use super::{Axle, RideError, RoadLoad, SensorResult};
 use crate::analysis::integrator::{simulate_streaming, SimulationOptions};
 use crate::analysis::road::{RandomRoad, Road, RoadSpec};
+use crate::analysis::trajectory::Sample;
 use crate::analysis::LinearModel;
 use crate::exposure::{MetricsAccumulator, WeightingFilter};
 use crate::mechanics::System;
@@ -172,6 +173,20 @@ pub fn ride(
     speed: f64,
     opts: &TimeOptions,
 ) -> Result<TimeRide, RideError> {
+    ride_observed(sys, lin, axles, spec, speed, opts, &mut |_| {})
+}
+
+/// [`ride`], handing every sample of the run (fade-in and settling included) to `observe` (a
+/// recording keeps some of them).
+pub fn ride_observed(
+    sys: &System,
+    lin: &LinearModel,
+    axles: &[Axle],
+    spec: &RoadSpec,
+    speed: f64,
+    opts: &TimeOptions,
+    observe: &mut dyn FnMut(&Sample),
+) -> Result<TimeRide, RideError> {
     if !(speed.is_finite() && speed > 0.0) {
         return Err(RideError::Options(format!(
             "speed {speed} m/s: a positive number"
@@ -241,6 +256,7 @@ pub fn ride(
         }
         count += usize::from(evaluated);
         k += 1;
+        observe(&sample);
         Ok(())
     })?;
     let sensors = meters
