@@ -5,11 +5,11 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use seatdyn::analysis::road::RoadSpec;
+use seatdyn::analysis::trajectory::Trajectory;
 use seatdyn::output::atomic::write_atomic;
 use seatdyn::output::guard::ReadFiles;
 use seatdyn::output::ride::{self as files, RidePlan};
 use seatdyn::ride::spectral::DEFAULT_POINTS;
-use seatdyn::analysis::trajectory::Trajectory;
 use seatdyn::ride::sweep::{evaluate_observed, parse_speeds, sweep, RideMethod, Vehicle};
 use seatdyn::ride::RideResult;
 use seatdyn::validation::sensitivity::Shard;
@@ -155,9 +155,18 @@ pub fn run(args: &RideArgs) -> anyhow::Result<()> {
     let results = match &record {
         Some(path) => vec![(
             0,
-            record_ride(&vehicle, &roads[0], speeds[0], method, args.exposure_h, path)?,
+            record_ride(
+                &vehicle,
+                &roads[0],
+                speeds[0],
+                method,
+                args.exposure_h,
+                path,
+            )?,
         )],
-        None => pool.install(|| sweep(&vehicle, &roads, &speeds, method, args.exposure_h, shard))?,
+        None => {
+            pool.install(|| sweep(&vehicle, &roads, &speeds, method, args.exposure_h, shard))?
+        }
     };
     let elapsed = started.elapsed().as_secs_f64();
     let rows: Vec<String> = results

@@ -3,6 +3,7 @@
 
 mod common;
 
+mod assembly;
 mod batches;
 mod bushings;
 mod closed_form;
