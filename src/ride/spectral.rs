@@ -7,6 +7,7 @@ use nalgebra::Complex;
 use super::{Axle, RideError, RoadLoad, SensorResult};
 use crate::analysis::road::Iso8608;
 use crate::analysis::{frequency_response, LinearModel, Method, QuantityKind};
+use crate::exposure::Weighting;
 use crate::model::{Direction, Model};
 
 /// Frequencies of the spectral integration by default (log-spaced over the road's band; odd for Simpson).
@@ -52,19 +53,77 @@ pub fn response_psd(
     road: &Iso8608,
     speed: f64,
 ) -> Vec<f64> {
-    freqs
-        .iter()
-        .enumerate()
-        .map(|(k, &f)| {
-            let w = 2.0 * PI * f;
-            let sum: Complex<f64> = h
-                .iter()
-                .zip(delays)
-                .map(|(hi, &tau)| hi[k] * Complex::from_polar(1.0, -w * tau))
-                .sum();
-            w.powi(4) * road.temporal(f, speed) * sum.norm_sqr()
-        })
-        .collect()
+    RoadSpectra::new(freqs, delays, road, speed).psd(h)
+}
+
+/// What every sensor's PSD shares, computed once per ride: the road's acceleration PSD G_a(f) and each
+/// axle's delay factor e^{−j2πfτᵢ} at every frequency.
+pub struct RoadSpectra {
+    g_a: Vec<f64>,
+    /// Axle-major: `phase[i][k]` of axle i at frequency k.
+    phase: Vec<Vec<Complex<f64>>>,
+}
+
+impl RoadSpectra {
+    /// The spectra on `freqs` for axles delayed by `delays` s.
+    pub fn new(freqs: &[f64], delays: &[f64], road: &Iso8608, speed: f64) -> RoadSpectra {
+        let g_a = freqs
+            .iter()
+            .map(|&f| (2.0 * PI * f).powi(4) * road.temporal(f, speed))
+            .collect();
+        let phase = delays
+            .iter()
+            .map(|&tau| {
+                freqs
+                    .iter()
+                    .map(|&f| Complex::from_polar(1.0, -2.0 * PI * f * tau))
+                    .collect()
+            })
+            .collect();
+        RoadSpectra { g_a, phase }
+    }
+
+    /// G_a(f)·|Σᵢ Hᵢ(f) e^{−j2πfτᵢ}|² of a response `h[axle][f]`.
+    pub fn psd(&self, h: &[&[Complex<f64>]]) -> Vec<f64> {
+        (0..self.g_a.len())
+            .map(|k| {
+                let sum: Complex<f64> = h.iter().zip(&self.phase).map(|(hi, p)| hi[k] * p[k]).sum();
+                self.g_a[k] * sum.norm_sqr()
+            })
+            .collect()
+    }
+}
+
+/// |W(f)|² of each weighting met, computed once per grid.
+struct WeightingTable<'a> {
+    freqs: &'a [f64],
+    table: Vec<(Weighting, Vec<f64>)>,
+}
+
+impl WeightingTable<'_> {
+    fn squared(&mut self, w: Weighting) -> &[f64] {
+        let i = match self.table.iter().position(|(x, _)| *x == w) {
+            Some(i) => i,
+            None => {
+                let sections = w.analog_sections();
+                let values = self
+                    .freqs
+                    .iter()
+                    .map(|&f| {
+                        let s = Complex::new(0.0, 2.0 * PI * f);
+                        sections
+                            .iter()
+                            .map(|sec| sec.eval(s))
+                            .product::<Complex<f64>>()
+                            .norm_sqr()
+                    })
+                    .collect();
+                self.table.push((w, values));
+                self.table.len() - 1
+            }
+        };
+        &self.table[i].1
+    }
 }
 
 /// Every responding sensor direction's r.m.s. and a_w on `road` at `speed`, integrated over `points`
@@ -91,6 +150,11 @@ pub fn ride(
     let inputs: Vec<usize> = axles.iter().map(|a| a.input).collect();
     let delays: Vec<f64> = axles.iter().map(|a| a.delay(speed)).collect();
     let frf = frequency_response(model, lin, &freqs, &inputs, Method::Auto)?;
+    let spectra = RoadSpectra::new(&freqs, &delays, road, speed);
+    let mut weights = WeightingTable {
+        freqs: &freqs,
+        table: Vec::new(),
+    };
     let mut out = Vec::new();
     for (s, d) in super::responding(lin, model.sensors.len()) {
         let q = frf
@@ -105,12 +169,13 @@ pub fn ride(
             })
             .expect("every sensor direction is a quantity");
         let h: Vec<&[Complex<f64>]> = (0..axles.len()).map(|i| frf.get(i, q)).collect();
-        let psd = response_psd(&freqs, &h, &delays, road, speed);
+        let psd = spectra.psd(&h);
         let weighting = super::weighting_of(d);
-        let weighted: Vec<f64> = freqs
+        let weighted: Vec<f64> = weights
+            .squared(weighting)
             .iter()
             .zip(&psd)
-            .map(|(&f, p)| p * weighting.magnitude(f).powi(2))
+            .map(|(w2, p)| p * w2)
             .collect();
         out.push(SensorResult {
             sensor: model.sensors[s].name.clone(),
@@ -137,7 +202,7 @@ pub fn ride(
                 })
                 .expect("every support direction is a quantity");
             let h: Vec<&[Complex<f64>]> = (0..axles.len()).map(|i| frf.get(i, q)).collect();
-            let rms = integrate_log(&freqs, &response_psd(&freqs, &h, &delays, road, speed)).sqrt();
+            let rms = integrate_log(&freqs, &spectra.psd(&h)).sqrt();
             RoadLoad::new(&model.supports[p].name, lin.static_forces[p][1], rms)
         })
         .collect();
