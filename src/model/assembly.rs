@@ -194,7 +194,7 @@ fn group(d: &Dof) -> usize {
     match d.kind {
         DofKind::RootX | DofKind::RootZ | DofKind::RootPitch => 0,
         DofKind::Revolute { .. } | DofKind::Prismatic { .. } => 1,
-        DofKind::Node { .. } => 2,
+        DofKind::Node { .. } | DofKind::Control { .. } => 2,
     }
 }
 
@@ -476,6 +476,19 @@ impl<'a> Merge<'a> {
 
     fn model(self) -> Result<Model, LoadError> {
         let (v, o) = (&self.vehicle, &self.occupant);
+        // Actuators and their controller states are not merged yet: refuse rather than drop them.
+        if let Some(part) = [v, o].into_iter().find(|m| !m.actuators.is_empty()) {
+            return Err(self
+                .src
+                .err(
+                    "vehicle",
+                    format!(
+                        "{} has actuators; an assembly cannot mount a part with actuators yet",
+                        part.posture_file.display()
+                    ),
+                )
+                .hint("mount the passive vehicle posture, or ride the actuated vehicle on its own"));
+        }
         let (vs, os) = (self.vehicle_shift(), self.occupant_shift());
         let carriers: Vec<Carrier> = o
             .supports
@@ -598,6 +611,7 @@ impl<'a> Merge<'a> {
             joint_springs,
             supports: v.supports.clone(),
             couplings,
+            actuators: Vec::new(),
             channels: v.channels.clone(),
             inputs: v.inputs.clone(),
             sensors,
