@@ -42,7 +42,7 @@ pub fn state_matrix(lin: &LinearModel) -> Option<DMatrix<f64>> {
     let first_order: Vec<usize> = (0..n)
         .filter(|&j| (0..n).all(|i| lin.m[(i, j)] == 0.0))
         .collect();
-    if first_order != massless || lin.m != lin.m.transpose() {
+    if first_order != massless || !lin.mass_is_symmetric() {
         // An acceleration feedback (crate::control) puts q̈ into a first-order row or makes M
         // unsymmetric: the general descriptor form.
         return descriptor_state_matrix(lin, &first_order);

@@ -107,6 +107,12 @@ fn sensor_rows(sys: &System, q: &[f64]) -> DMatrix<f64> {
 }
 
 impl LinearModel {
+    /// Whether M is symmetric to rounding (the tangent assembles it from dual numbers, so not bit for bit):
+    /// false with an acceleration feedback of a controller (crate::control).
+    pub fn mass_is_symmetric(&self) -> bool {
+        (&self.m - self.m.transpose()).amax() <= 1e-10 * self.m.amax().max(1.0)
+    }
+
     /// Number of coordinates.
     pub fn ndof(&self) -> usize {
         self.m.nrows()

@@ -487,7 +487,9 @@ impl<'a> Merge<'a> {
                         part.posture_file.display()
                     ),
                 )
-                .hint("mount the passive vehicle posture, or ride the actuated vehicle on its own"));
+                .hint(
+                    "mount the passive vehicle posture, or ride the actuated vehicle on its own",
+                ));
         }
         let (vs, os) = (self.vehicle_shift(), self.occupant_shift());
         let carriers: Vec<Carrier> = o

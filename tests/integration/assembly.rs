@@ -296,8 +296,8 @@ fn bad_assemblies_are_refused_naming_the_file_and_line() {
                 &format!("model: {}/models/", repo("").display()),
             )
             .replace(
-                "  neck:          { stiffness: 300",
-                "  neck:          { stiffness: -300",
+                "  neck:          { stiffness: ",
+                "  neck:          { stiffness: -",
             ),
     );
     let text = format!(

@@ -387,10 +387,10 @@ fn validate_writes_the_report_with_plots() {
     assert!(fg["metrics"]["rms_error"].as_f64().unwrap() > 0.0);
     let results: serde_json::Value =
         serde_json::from_slice(&std::fs::read(report.join("results.json")).unwrap()).unwrap();
-    // 8 checks of one posture, then one row per dataset: fg, and each shipped one (none pairs the
+    // 10 checks of one posture (6 of its own, 3 across postures, the softening), then one row per dataset: fg, and each shipped one (none pairs the
     // example, so each is one row "not compared").
     let shipped = common::files_in("data/biodynamics/curves", "csv").len();
-    assert_eq!(results.as_array().unwrap().len(), 8 + 1 + shipped);
+    assert_eq!(results.as_array().unwrap().len(), 10 + 1 + shipped);
     assert!(index.contains("not compared"), "{index}");
     assert!(report.join("curves.csv").is_file() && report.join("results.csv").is_file());
 }
@@ -799,9 +799,10 @@ fn the_shipped_datasets_compare_with_their_postures() {
         let v = curves.as_array().unwrap();
         v.iter().filter(|c| c["id"] == id).cloned().collect()
     };
-    for id in [
-        "boileau-wu-rakheja-1998-idealised-am",
-        "boileau-wu-rakheja-1998-idealised-stht",
+    // The occupant's joint fit used the STHT curve (its postures' headers name it) and held the AM out.
+    for (id, erect_fitted) in [
+        ("boileau-wu-rakheja-1998-idealised-am", false),
+        ("boileau-wu-rakheja-1998-idealised-stht", true),
     ] {
         let r = rows(id);
         let who: Vec<(&str, bool)> = r
@@ -817,7 +818,7 @@ fn the_shipped_datasets_compare_with_their_postures() {
         assert_eq!(
             who,
             [
-                ("erect-no-backrest", false),
+                ("erect-no-backrest", erect_fitted),
                 ("liang-chiang-2008-no-backrest", true)
             ]
         );

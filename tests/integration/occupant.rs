@@ -168,3 +168,22 @@ fn the_head_sits_where_a_seated_person_s_head_is() {
         "head centre of mass {z} m above the seat"
     );
 }
+
+/// No shipped occupant posture has an apparent-mass peak below 2 Hz (the pelvis rocks on the buttock
+/// pressure distribution, not on a point): the `no_low_frequency_am_peak` check passes in every one.
+#[test]
+fn no_shipped_posture_has_an_apparent_mass_peak_below_2_hz() {
+    let extra = [
+        "female-normal-no-backrest",
+        "normal-backrest-12",
+        "normal-backrest-21-car-seat",
+    ];
+    for name in POSTURES.iter().chain(&extra) {
+        let checks = seatdyn::validation::checks::validate_posture(&load(name));
+        let c = checks
+            .iter()
+            .find(|c| c.id == "no_low_frequency_am_peak")
+            .unwrap();
+        assert!(c.passed, "{name}: {}", c.note);
+    }
+}

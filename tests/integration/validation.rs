@@ -43,6 +43,7 @@ fn every_check_on_the_example_posture_has_a_finite_value() {
             "am_principal_resonance",
             "stht_principal_resonance",
             "static_apparent_mass",
+            "no_low_frequency_am_peak",
             "am_normalised_1dof",
             "cross_axis_am_reported",
         ]
@@ -89,5 +90,5 @@ fn a_failing_check_makes_validate_exit_1() {
     }
     let json: serde_json::Value =
         serde_json::from_slice(&std::fs::read(report.join("results.json")).unwrap()).unwrap();
-    assert_eq!(json.as_array().unwrap().len(), 8);
+    assert_eq!(json.as_array().unwrap().len(), 10);
 }
