@@ -227,7 +227,11 @@ fn print_applies(problem: &JointProblem) -> anyhow::Result<()> {
     let names = problem.posture_names();
     for p in &problem.params {
         let to: Vec<&str> = p.applies.iter().map(|(i, _)| names[*i]).collect();
-        let kind = if p.spec.posture.is_some() { "specific" } else { "shared" };
+        let kind = if p.spec.posture.is_some() {
+            "specific"
+        } else {
+            "shared"
+        };
         say!("{kind} {} -> {}", p.label(), to.join(", "))?;
     }
     Ok(())
@@ -279,7 +283,10 @@ fn print_joint_summary(problem: &JointProblem, r: &JointReport) -> anyhow::Resul
             (Some(x), Some(y)) => format!("{:.0} % -> {:.0} %", 100.0 * x, 100.0 * y),
             _ => "-".into(),
         };
-        say!("{role:<9} {:<26} {label:<48} {rms:>17}  {within}", names[t.posture])
+        say!(
+            "{role:<9} {:<26} {label:<48} {rms:>17}  {within}",
+            names[t.posture]
+        )
     };
     for (k, t) in problem.terms.iter().enumerate() {
         line("fitted", t, &r.before.terms[k], &r.after.terms[k])?;

@@ -4,7 +4,6 @@
 
 use std::path::{Path, PathBuf};
 
-
 use super::atomic::{resolve_links, write_atomic, Temporary};
 use super::guard::{OverwritesInput, ReadFiles};
 use crate::model::parameters::{self, Edit, Parameter};
@@ -336,18 +335,12 @@ pub fn joint_output_path(problem: &JointProblem, p: usize) -> PathBuf {
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| m.name.clone());
     let suffix = problem.spec.output.suffix.as_deref().unwrap_or("");
-    problem
-        .spec
-        .output
-        .dir
-        .join(format!("{stem}{suffix}.yaml"))
+    problem.spec.output.dir.join(format!("{stem}{suffix}.yaml"))
 }
 
 fn term_line(t: &Term, names: &[&str], before: &TermValue, after: &TermValue) -> String {
     let range = match &t.kind {
-        JointTermKind::Dataset {
-            range: Some(w), ..
-        } => format!(", range {w}"),
+        JointTermKind::Dataset { range: Some(w), .. } => format!(", range {w}"),
         _ => String::new(),
     };
     let values = if before.relative_rms.is_nan() {
@@ -358,7 +351,9 @@ fn term_line(t: &Term, names: &[&str], before: &TermValue, after: &TermValue) ->
         format!("residuals {} -> {}", r(before), r(after))
     } else {
         let within = match (before.within_range, after.within_range) {
-            (Some(a), Some(b)) => format!(", within range {:.0} % -> {:.0} %", 100.0 * a, 100.0 * b),
+            (Some(a), Some(b)) => {
+                format!(", within range {:.0} % -> {:.0} %", 100.0 * a, 100.0 * b)
+            }
             _ => String::new(),
         };
         format!(
@@ -415,11 +410,22 @@ pub fn joint_provenance(
         for k in held {
             let t = &problem.held_out[k];
             // Not as `dataset:PATH`: validate would read that as fitted.
-            let line = term_line(t, &names, &report.before.held_out[k], &report.after.held_out[k]);
-            h.push(format!("  held out: {}", line.trim_start_matches("dataset:")));
+            let line = term_line(
+                t,
+                &names,
+                &report.before.held_out[k],
+                &report.after.held_out[k],
+            );
+            h.push(format!(
+                "  held out: {}",
+                line.trim_start_matches("dataset:")
+            ));
         }
     }
-    h.push("parameters of this posture [lower, upper] (SI; bound source): before -> fitted".to_string());
+    h.push(
+        "parameters of this posture [lower, upper] (SI; bound source): before -> fitted"
+            .to_string(),
+    );
     for (j, jp) in problem.params.iter().enumerate() {
         if !jp.applies.iter().any(|(i, _)| *i == p) {
             continue;
@@ -581,10 +587,7 @@ struct TermRow<'a> {
     after: &'a TermValue,
 }
 
-fn term_rows<'a>(
-    problem: &'a JointProblem,
-    report: &'a JointReport,
-) -> Vec<TermRow<'a>> {
+fn term_rows<'a>(problem: &'a JointProblem, report: &'a JointReport) -> Vec<TermRow<'a>> {
     let names = problem.posture_names();
     let row = |role, t: &'a Term, before, after| TermRow {
         role,
@@ -598,11 +601,18 @@ fn term_rows<'a>(
         before,
         after,
     };
-    let fitted = problem.terms.iter().enumerate().map(|(k, t)| {
-        row("fitted", t, &report.before.terms[k], &report.after.terms[k])
-    });
+    let fitted = problem
+        .terms
+        .iter()
+        .enumerate()
+        .map(|(k, t)| row("fitted", t, &report.before.terms[k], &report.after.terms[k]));
     let held = problem.held_out.iter().enumerate().map(|(k, t)| {
-        row("held_out", t, &report.before.held_out[k], &report.after.held_out[k])
+        row(
+            "held_out",
+            t,
+            &report.before.held_out[k],
+            &report.after.held_out[k],
+        )
     });
     fitted.chain(held).collect()
 }
@@ -666,9 +676,8 @@ pub fn write_joint_report(
         "seed": problem.spec.seed,
         "max_iters": problem.spec.max_iters,
     });
-    let mut pcsv = String::from(
-        "paths,postures,specific_to,lower,upper,bound_source,start,fitted,at_bound\n",
-    );
+    let mut pcsv =
+        String::from("paths,postures,specific_to,lower,upper,bound_source,start,fitted,at_bound\n");
     for p in &params {
         pcsv.push_str(&format!(
             "{},{},{},{:e},{:e},{},{:e},{:e},{}\n",
@@ -687,7 +696,13 @@ pub fn write_joint_report(
         "role,posture,term,weight,range_weight,relative_rms_before,relative_rms_after,within_range_before,within_range_after,cost_before,cost_after\n",
     );
     for t in &terms {
-        let rel = |v: &TermValue| if v.relative_rms.is_nan() { String::new() } else { format!("{:e}", v.relative_rms) };
+        let rel = |v: &TermValue| {
+            if v.relative_rms.is_nan() {
+                String::new()
+            } else {
+                format!("{:e}", v.relative_rms)
+            }
+        };
         tcsv.push_str(&format!(
             "{},{},{},{},{},{},{},{},{},{:e},{:e}\n",
             t.role,
@@ -704,7 +719,10 @@ pub fn write_joint_report(
         ));
     }
     let files = [
-        ("fit-report.json", serde_json::to_string_pretty(&json).unwrap_or_default() + "\n"),
+        (
+            "fit-report.json",
+            serde_json::to_string_pretty(&json).unwrap_or_default() + "\n",
+        ),
         ("fit-parameters.csv", pcsv),
         ("fit-terms.csv", tcsv),
     ];

@@ -390,12 +390,15 @@ mod joint {
     const ISCHIAL_K: f64 = 4.29e4;
     const ISCHIAL_C: f64 = 721.0;
     const VARIANT_LUMBAR_K: f64 = 3.0e3;
-    const ISCHIAL: &str = "    normal: { stiffness: 4.29e4, damping: 721.0 }\n    shear:  { stiffness: 2.0e4";
+    const ISCHIAL: &str =
+        "    normal: { stiffness: 4.29e4, damping: 721.0 }\n    shear:  { stiffness: 2.0e4";
 
     /// The example (`example-upright`) and a variant (`example-variant`, lumbar stiffness `lumbar_k`),
     /// both with buttock tissue (k, c), written to `dir/<file>`.
     fn postures(dir: &Path, file: (&str, &str), k: f64, c: f64, lumbar_k: f64) -> [PathBuf; 2] {
-        let ischial = format!("    normal: {{ stiffness: {k:e}, damping: {c:e} }}\n    shear:  {{ stiffness: 2.0e4");
+        let ischial = format!(
+            "    normal: {{ stiffness: {k:e}, damping: {c:e} }}\n    shear:  {{ stiffness: 2.0e4"
+        );
         let a = edited_example(dir, file.0, &[(ISCHIAL, &ischial)]);
         let lumbar = format!("lumbar: {{ stiffness: {lumbar_k:e}, damping: 40.0 }}");
         let b = edited_example(
@@ -412,13 +415,24 @@ mod joint {
 
     /// A curve dataset of `quantity` (input seat:z) made from `posture` itself, 1-15 Hz in 0.5 Hz steps,
     /// with a ±5 % range when `range`; written with its sidecar as `dir/<stem>.csv`.
-    fn dataset_from(dir: &Path, posture: &Path, stem: &str, quantity: &str, range: bool) -> PathBuf {
+    fn dataset_from(
+        dir: &Path,
+        posture: &Path,
+        stem: &str,
+        quantity: &str,
+        range: bool,
+    ) -> PathBuf {
         let sys = System::new(model(posture)).unwrap();
         let freqs: Vec<f64> = (2..=30).map(|i| 0.5 * i as f64).collect();
         let input = sys.model.find_input("seat:z").unwrap();
-        let frf = frequency_response(&sys.model, &linearise(&sys), &freqs, &[input], Method::Auto).unwrap();
+        let frf = frequency_response(&sys.model, &linearise(&sys), &freqs, &[input], Method::Auto)
+            .unwrap();
         let h = frf.find("seat:z", quantity).unwrap();
-        let mut csv = String::from(if range { "frequency_hz,magnitude,lower,upper\n" } else { "frequency_hz,magnitude\n" });
+        let mut csv = String::from(if range {
+            "frequency_hz,magnitude,lower,upper\n"
+        } else {
+            "frequency_hz,magnitude\n"
+        });
         for (f, z) in freqs.iter().zip(h) {
             let m = z.norm();
             csv.push_str(&if range {
@@ -428,19 +442,37 @@ mod joint {
             });
         }
         let name = &sys.model.name;
-        write(dir, &format!("{stem}.yaml"), &format!("quantity: {quantity}\nposture: {name}\nsource: made by the test from the model\n"));
+        write(
+            dir,
+            &format!("{stem}.yaml"),
+            &format!(
+                "quantity: {quantity}\nposture: {name}\nsource: made by the test from the model\n"
+            ),
+        );
         write(dir, &format!("{stem}.csv"), &csv)
     }
 
     /// The synthetic problem in `dir`: datasets from the truth, postures at wrong starting values, and
     /// the spec (`held_out` appended to it); returns the spec's path.
     fn synthetic(dir: &Path, held_out: &str) -> PathBuf {
-        let truth = postures(dir, ("truth-a.yaml", "truth-b.yaml"), ISCHIAL_K, ISCHIAL_C, VARIANT_LUMBAR_K);
+        let truth = postures(
+            dir,
+            ("truth-a.yaml", "truth-b.yaml"),
+            ISCHIAL_K,
+            ISCHIAL_C,
+            VARIANT_LUMBAR_K,
+        );
         dataset_from(dir, &truth[0], "a-am", "AM_seat_pan_z", true);
         dataset_from(dir, &truth[0], "a-stht", "T_head_z", false);
         dataset_from(dir, &truth[1], "b-am", "AM_seat_pan_z", false);
         dataset_from(dir, &truth[1], "b-head-x", "T_head_x", false);
-        postures(dir, ("a.yaml", "b.yaml"), 2.2 * ISCHIAL_K, 0.5 * ISCHIAL_C, 0.5 * VARIANT_LUMBAR_K);
+        postures(
+            dir,
+            ("a.yaml", "b.yaml"),
+            2.2 * ISCHIAL_K,
+            0.5 * ISCHIAL_C,
+            0.5 * VARIANT_LUMBAR_K,
+        );
         let spec = format!(
             "postures: [a.yaml, b.yaml]\n\
              shared:\n\
@@ -466,7 +498,10 @@ mod joint {
     #[test]
     fn a_joint_fit_recovers_shared_and_specific_parameters_of_two_postures() {
         let dir = tempfile::tempdir().unwrap();
-        let spec = synthetic(dir.path(), "held_out:\n  - {posture: example-variant, target: am_static}\n");
+        let spec = synthetic(
+            dir.path(),
+            "held_out:\n  - {posture: example-variant, target: am_static}\n",
+        );
         let problem = problem(&spec);
         // The shared parameters are set in both postures, the specific one only in the variant.
         let applies: Vec<Vec<usize>> = problem
@@ -476,7 +511,11 @@ mod joint {
             .collect();
         assert_eq!(applies, [vec![0, 1], vec![0, 1], vec![1]]);
         let report = fit_joint(&problem, None).unwrap();
-        for (v, t) in report.values.iter().zip([ISCHIAL_K, ISCHIAL_C, VARIANT_LUMBAR_K]) {
+        for (v, t) in report
+            .values
+            .iter()
+            .zip([ISCHIAL_K, ISCHIAL_C, VARIANT_LUMBAR_K])
+        {
             assert!((v / t - 1.0).abs() < 1e-3, "fitted {:?}", report.values);
         }
         assert!(report.before.cost > 1e-2, "{}", report.before.cost);
@@ -490,16 +529,29 @@ mod joint {
         let (a, b) = (model(&written[0]), model(&written[1]));
         let get = |m: &seatdyn::model::Model, p: &str| Parameter::find(m, p).unwrap().get(m);
         for m in [&a, &b] {
-            assert_eq!(get(m, "couplings.ischial.normal.stiffness"), report.values[0]);
+            assert_eq!(
+                get(m, "couplings.ischial.normal.stiffness"),
+                report.values[0]
+            );
             assert_eq!(get(m, "couplings.ischial.normal.damping"), report.values[1]);
         }
         assert_eq!(get(&b, "joints.lumbar.stiffness"), report.values[2]);
-        assert_eq!(get(&a, "joints.lumbar.stiffness"), 1.5e3, "the variant's own parameter leaked");
+        assert_eq!(
+            get(&a, "joints.lumbar.stiffness"),
+            1.5e3,
+            "the variant's own parameter leaked"
+        );
         // validate reads the fitted datasets from the header (both postures share the buttock, so all
         // four shaped both); the held-out term is not among them.
         let text = read(&written[1]);
-        assert_eq!(fitted_dataset_stems(&text), ["a-am", "a-stht", "b-am", "b-head-x"]);
-        assert!(text.contains("held out: am_static [posture example-variant]"), "{text}");
+        assert_eq!(
+            fitted_dataset_stems(&text),
+            ["a-am", "a-stht", "b-am", "b-head-x"]
+        );
+        assert!(
+            text.contains("held out: am_static [posture example-variant]"),
+            "{text}"
+        );
     }
 
     #[test]
@@ -530,14 +582,25 @@ mod joint {
         let dir = tempfile::tempdir().unwrap();
         let spec = synthetic(dir.path(), "");
         let good = read(&spec);
-        let line_of = |text: &str, needle: &str| {
-            1 + text.lines().position(|l| l.contains(needle)).unwrap()
-        };
+        let line_of =
+            |text: &str, needle: &str| 1 + text.lines().position(|l| l.contains(needle)).unwrap();
         for (from, to, expect) in [
-            ("{posture: example-variant, dataset: b-am.csv}", "{posture: example-varient, dataset: b-am.csv}", "unknown posture `example-varient`"),
-            ("path: couplings.ischial.normal.damping", "path: couplings.ischial.normal.dampin", "exists in none of the postures"),
+            (
+                "{posture: example-variant, dataset: b-am.csv}",
+                "{posture: example-varient, dataset: b-am.csv}",
+                "unknown posture `example-varient`",
+            ),
+            (
+                "path: couplings.ischial.normal.damping",
+                "path: couplings.ischial.normal.dampin",
+                "exists in none of the postures",
+            ),
             ("dataset: a-stht.csv", "dataset: missing.csv", "missing.csv"),
-            ("posture: example-variant, path: joints.lumbar.stiffness", "posture: example-upright, path: joints.lumbr.stiffness", "joints.lumbr.stiffness"),
+            (
+                "posture: example-variant, path: joints.lumbar.stiffness",
+                "posture: example-upright, path: joints.lumbr.stiffness",
+                "joints.lumbr.stiffness",
+            ),
         ] {
             let text = good.replace(from, to);
             let bad = write(dir.path(), "bad.yaml", &text);

@@ -78,7 +78,11 @@ pub fn parse_param(model: &Model, text: &str) -> Result<Bounded, FitError> {
 }
 
 /// Tied values share one number, so they must share its unit.
-pub(crate) fn check_tie(parameter: &Parameter, tied: &[Parameter], text: &str) -> Result<(), FitError> {
+pub(crate) fn check_tie(
+    parameter: &Parameter,
+    tied: &[Parameter],
+    text: &str,
+) -> Result<(), FitError> {
     let kind = |p: &Parameter| (p.field, matches!(p.spring, SpringRef::Joint(_)));
     if let Some(t) = tied.iter().find(|t| kind(t) != kind(parameter)) {
         return Err(usage(

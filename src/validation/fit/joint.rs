@@ -135,6 +135,9 @@ pub struct JointEvaluation {
     pub cost: f64,
 }
 
+/// A term's value and where it goes: (held out?, index in its list, value).
+type Placed = (bool, usize, TermValue);
+
 /// What one posture's evaluation computes: the FRF frequencies and inputs, and whether the features.
 #[derive(Debug, Clone, Default)]
 struct Plan {
@@ -245,7 +248,7 @@ impl JointProblem {
         plan: &[Plan],
         with_held_out: bool,
     ) -> Result<JointEvaluation, FitError> {
-        let per_posture: Vec<Result<Vec<(bool, usize, TermValue)>, FitError>> = models
+        let per_posture: Vec<Result<Vec<Placed>, FitError>> = models
             .into_par_iter()
             .enumerate()
             .map(|(p, model)| {
@@ -258,7 +261,14 @@ impl JointProblem {
             })
             .collect();
         let mut terms = vec![None; self.terms.len()];
-        let mut held_out = vec![None; if with_held_out { self.held_out.len() } else { 0 }];
+        let mut held_out = vec![
+            None;
+            if with_held_out {
+                self.held_out.len()
+            } else {
+                0
+            }
+        ];
         for r in per_posture {
             for (held, k, v) in r? {
                 if held {
@@ -290,7 +300,7 @@ impl JointProblem {
         model: Model,
         plan: &Plan,
         with_held_out: bool,
-    ) -> Result<Vec<(bool, usize, TermValue)>, EvaluationError> {
+    ) -> Result<Vec<Placed>, EvaluationError> {
         let used = |list: &[Term]| list.iter().any(|t| t.posture == p);
         if !(used(&self.terms) || with_held_out && used(&self.held_out)) {
             return Ok(Vec::new()); // a posture without terms here costs nothing to skip
@@ -498,7 +508,10 @@ fn resolve_param(spec: &ParamSpec, models: &[Model]) -> Result<JointParam, FitEr
             applies.push((i, found.into_iter().flatten().collect::<Vec<_>>()));
         } else if n_ok > 0 || spec.posture.is_some() {
             // Part of a tie in one posture, or a specific parameter its posture lacks: an error.
-            let e = found.into_iter().find_map(Result::err).map(|e| e.to_string());
+            let e = found
+                .into_iter()
+                .find_map(Result::err)
+                .map(|e| e.to_string());
             return Err(at
                 .error(
                     format!(
@@ -527,7 +540,11 @@ fn resolve_param(spec: &ParamSpec, models: &[Model]) -> Result<JointParam, FitEr
             .into());
     }
     let first = &applies[0].1;
-    super::bounds::check_tie(&first[0], &first[1..], &format!("`{}`", spec.paths.join(",")))?;
+    super::bounds::check_tie(
+        &first[0],
+        &first[1..],
+        &format!("`{}`", spec.paths.join(",")),
+    )?;
     Ok(JointParam {
         spec: spec.clone(),
         applies,
@@ -620,8 +637,10 @@ fn plans(models: &[Model], terms: &[Term], held_out: &[Term]) -> Result<Vec<Plan
         let plan = &mut plans[t.posture];
         match &t.kind {
             TermKind::Dataset { dataset, .. } => {
-                let input = models[t.posture].find_input(&dataset.input).ok_or_else(|| {
-                    t.at.error(
+                let input = models[t.posture]
+                    .find_input(&dataset.input)
+                    .ok_or_else(|| {
+                        t.at.error(
                         format!(
                             "dataset {}: posture `{}` has no input `{}`",
                             dataset.path.display(),
@@ -630,7 +649,7 @@ fn plans(models: &[Model], terms: &[Term], held_out: &[Term]) -> Result<Vec<Plan
                         ),
                         "compare the dataset with a posture that has its input (sidecar `input:`)",
                     )
-                })?;
+                    })?;
                 if !plan.inputs.contains(&input) {
                     plan.inputs.push(input);
                 }
@@ -739,7 +758,10 @@ pub fn fitted_datasets_of(problem: &JointProblem, p: usize) -> Vec<PathBuf> {
     let coupled = problem.coupled_postures(p);
     let mut out: Vec<PathBuf> = Vec::new();
     for t in &problem.terms {
-        if let Some(d) = t.dataset().filter(|_| coupled.contains(&t.posture) && t.weight > 0.0) {
+        if let Some(d) = t
+            .dataset()
+            .filter(|_| coupled.contains(&t.posture) && t.weight > 0.0)
+        {
             if !out.contains(&d.path) {
                 out.push(d.path.clone());
             }

@@ -20,11 +20,11 @@ mod spec;
 use std::path::PathBuf;
 
 pub use bounds::{parse_param, Bounded};
-pub use objective::{Target, TargetKind};
 pub use joint::{
     fit_joint, fitted_datasets_of, total_iterations, JointEvaluation, JointParam, JointProblem,
     JointReport, Term, TermKind as JointTermKind, TermValue,
 };
+pub use objective::{Target, TargetKind};
 pub use search::{fit, IterationProgress};
 pub use spec::{FitSpec, OutputSpec, ParamSpec, SpecLine, TermSource, TermSpec};
 

@@ -184,8 +184,9 @@ impl FitSpec {
     /// Loads and checks a spec file (the postures and datasets are loaded by [`super::JointProblem`]).
     pub fn load(path: impl AsRef<Path>) -> Result<FitSpec, LoadError> {
         let file = path.as_ref().to_path_buf();
-        let text = std::fs::read_to_string(&file)
-            .map_err(|e| LoadError::at(&file, None, None, format!("cannot read: {e}")).hint(HINT))?;
+        let text = std::fs::read_to_string(&file).map_err(|e| {
+            LoadError::at(&file, None, None, format!("cannot read: {e}")).hint(HINT)
+        })?;
         let raw: RawSpec = serde_yaml::from_str(&text).map_err(|e| {
             let msg = e.to_string();
             let msg = msg.split(" at line ").next().unwrap_or(&msg).to_string();
@@ -319,12 +320,10 @@ fn term(t: &RawTerm, at: SpecLine, dir: &Path) -> Result<TermSpec, LoadError> {
                 "remove `range`, or compare a dataset with lower/upper columns",
             ))
         }
-        _ => {
-            return Err(at.error(
-                "a term needs exactly one of `dataset` and `target`",
-                "{posture: NAME, dataset: curve.csv, weight: 1} or {posture: NAME, target: am_static}",
-            ))
-        }
+        _ => return Err(at.error(
+            "a term needs exactly one of `dataset` and `target`",
+            "{posture: NAME, dataset: curve.csv, weight: 1} or {posture: NAME, target: am_static}",
+        )),
     };
     for (what, w) in [("weight", Some(t.weight)), ("range", t.range)] {
         if let Some(w) = w.filter(|w| !(w.is_finite() && *w >= 0.0)) {
