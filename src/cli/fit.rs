@@ -5,7 +5,8 @@ use std::sync::Arc;
 
 use seatdyn::model::Model;
 use seatdyn::output::fitted_posture::{
-    joint_output_path, joint_read_files, write_fitted, write_joint_fitted, write_joint_report,
+    joint_output_path, joint_read_files, start_lines, write_fitted, write_joint_fitted,
+    write_joint_report,
 };
 use seatdyn::output::guard::ReadFiles;
 use seatdyn::validation::fit::{
@@ -169,13 +170,8 @@ fn print_summary(r: &FitReport) -> anyhow::Result<()> {
         let res: Vec<String> = res.iter().map(|x| format!("{x:+.3e}")).collect();
         say!("{:<36} {:>8}  {}", t.label(), t.weight, res.join(", "))?;
     }
-    for (i, s) in r.starts.iter().enumerate() {
-        say!(
-            "start {i}: cost {:.6e} ({} evaluations){}",
-            s.cost,
-            s.evaluations,
-            if i == r.best { "  best" } else { "" }
-        )?;
+    for l in start_lines(&r.starts, r.best) {
+        say!("{l}")?;
     }
     let f = &r.fitted.features;
     say!(
@@ -271,18 +267,11 @@ fn print_joint_summary(problem: &JointProblem, r: &JointReport) -> anyhow::Resul
         let label = t.label();
         let label = label.rsplit('/').next().unwrap_or(&label).to_string();
         let rms = if b.relative_rms.is_nan() {
-            let r = |v: &TermValue| {
-                let r: Vec<String> = v.residuals.iter().map(|x| format!("{x:+.2e}")).collect();
-                r.join(", ")
-            };
-            format!("{} -> {}", r(b), r(a))
+            format!("{} -> {}", b.residual_text(2), a.residual_text(2))
         } else {
             format!("{:.4} -> {:.4}", b.relative_rms, a.relative_rms)
         };
-        let within = match (b.within_range, a.within_range) {
-            (Some(x), Some(y)) => format!("{:.0} % -> {:.0} %", 100.0 * x, 100.0 * y),
-            _ => "-".into(),
-        };
+        let within = TermValue::within_change(b, a).unwrap_or_else(|| "-".into());
         say!(
             "{role:<9} {:<26} {label:<48} {rms:>17}  {within}",
             names[t.posture]
@@ -294,13 +283,8 @@ fn print_joint_summary(problem: &JointProblem, r: &JointReport) -> anyhow::Resul
     for (k, t) in problem.held_out.iter().enumerate() {
         line("held out", t, &r.before.held_out[k], &r.after.held_out[k])?;
     }
-    for (i, s) in r.starts.iter().enumerate() {
-        say!(
-            "start {i}: cost {:.6e} ({} evaluations){}",
-            s.cost,
-            s.evaluations,
-            if i == r.best { "  best" } else { "" }
-        )?;
+    for l in start_lines(&r.starts, r.best) {
+        say!("{l}")?;
     }
     say!(
         "\ncost {:.6e} -> {:.6e}; {} evaluations in {:.2} s ({:.0} per second)",

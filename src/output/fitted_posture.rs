@@ -10,8 +10,8 @@ use crate::model::parameters::{self, Edit, Parameter};
 use crate::model::yaml_index::YamlIndex;
 use crate::model::{LoadError, Model};
 use crate::validation::fit::{
-    EvaluationError, FitProblem, FitReport, JointProblem, JointReport, JointTermKind, Target, Term,
-    TermValue,
+    EvaluationError, FitProblem, FitReport, JointProblem, JointReport, JointTermKind, StartResult,
+    Target, Term, TermValue,
 };
 
 /// Why a fitted posture cannot be written, or does not reproduce the fit.
@@ -101,21 +101,13 @@ pub fn provenance(report: &FitReport, command_line: &str) -> Vec<String> {
             p.at_bound(*v)
         ));
     }
-    h.push(format!(
-        "starts: {} (seed {}; start 0 = the input's values), Nelder-Mead on log parameters, max {} iterations, tolerance {:e}",
-        report.starts.len(),
-        report.options.seed,
-        report.options.max_iters,
-        report.options.tolerance
-    ));
-    for (i, s) in report.starts.iter().enumerate() {
-        h.push(format!(
-            "  start {i}: cost {:.6e} after {} evaluations{}",
-            s.cost,
-            s.evaluations,
-            if i == report.best { " (best)" } else { "" }
-        ));
-    }
+    let search = Search {
+        seed: report.options.seed,
+        max_iters: report.options.max_iters,
+        tolerance: report.options.tolerance,
+        start0: "the input's values",
+    };
+    h.extend(search.lines(&report.starts, report.best));
     h.push(format!(
         "cost: {:.6e} before, {:.6e} fitted",
         report.initial_cost, report.fitted.cost
@@ -125,6 +117,47 @@ pub fn provenance(report: &FitReport, command_line: &str) -> Vec<String> {
         f.am_peak_hz, f.am_peak_kg, f.stht_peak_hz, f.stht_peak, f.f0_hz, f.zeta, f.am_low_kg, f.am_static_kg
     ));
     h
+}
+
+/// How the starts searched, for a provenance header.
+struct Search {
+    seed: u64,
+    max_iters: u64,
+    tolerance: f64,
+    /// What start 0 is.
+    start0: &'static str,
+}
+
+impl Search {
+    /// The settings, then one indented line per start.
+    fn lines(&self, starts: &[StartResult], best: usize) -> Vec<String> {
+        let mut h = vec![format!(
+            "starts: {} (seed {}; start 0 = {}), Nelder-Mead on log parameters, max {} iterations, tolerance {:e}",
+            starts.len(),
+            self.seed,
+            self.start0,
+            self.max_iters,
+            self.tolerance
+        )];
+        h.extend(start_lines(starts, best).iter().map(|l| format!("  {l}")));
+        h
+    }
+}
+
+/// One line per start: `start K: cost C after N evaluations`, the best one marked `(best)`.
+pub fn start_lines(starts: &[StartResult], best: usize) -> Vec<String> {
+    starts
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            format!(
+                "start {i}: cost {:.6e} after {} evaluations{}",
+                s.cost,
+                s.evaluations,
+                if i == best { " (best)" } else { "" }
+            )
+        })
+        .collect()
 }
 
 /// The fitted posture's text: the input's text with each fitted value replaced in place (with a trailing
@@ -344,18 +377,15 @@ fn term_line(t: &Term, names: &[&str], before: &TermValue, after: &TermValue) ->
         _ => String::new(),
     };
     let values = if before.relative_rms.is_nan() {
-        let r = |v: &TermValue| {
-            let r: Vec<String> = v.residuals.iter().map(|x| format!("{x:+.4e}")).collect();
-            r.join(", ")
-        };
-        format!("residuals {} -> {}", r(before), r(after))
+        format!(
+            "residuals {} -> {}",
+            before.residual_text(4),
+            after.residual_text(4)
+        )
     } else {
-        let within = match (before.within_range, after.within_range) {
-            (Some(a), Some(b)) => {
-                format!(", within range {:.0} % -> {:.0} %", 100.0 * a, 100.0 * b)
-            }
-            _ => String::new(),
-        };
+        let within = TermValue::within_change(before, after)
+            .map(|w| format!(", within range {w}"))
+            .unwrap_or_default();
         format!(
             "relative rms {:.4} -> {:.4}{within} ({} points)",
             before.relative_rms, after.relative_rms, after.points
@@ -445,21 +475,13 @@ pub fn joint_provenance(
             jp.at_bound(v)
         ));
     }
-    h.push(format!(
-        "starts: {} (seed {}; start 0 = the postures' values), Nelder-Mead on log parameters, max {} iterations, tolerance {:e}",
-        report.starts.len(),
-        problem.spec.seed,
-        problem.spec.max_iters,
-        report.tolerance
-    ));
-    for (i, s) in report.starts.iter().enumerate() {
-        h.push(format!(
-            "  start {i}: cost {:.6e} after {} evaluations{}",
-            s.cost,
-            s.evaluations,
-            if i == report.best { " (best)" } else { "" }
-        ));
-    }
+    let search = Search {
+        seed: problem.spec.seed,
+        max_iters: problem.spec.max_iters,
+        tolerance: report.tolerance,
+        start0: "the postures' values",
+    };
+    h.extend(search.lines(&report.starts, report.best));
     h.push(format!(
         "cost (all postures): {:.6e} before, {:.6e} fitted",
         report.before.cost, report.after.cost

@@ -124,6 +124,24 @@ pub struct TermValue {
     pub cost: f64,
 }
 
+impl TermValue {
+    /// The residuals, comma-separated, in scientific notation with `digits` decimals.
+    pub fn residual_text(&self, digits: usize) -> String {
+        let r: Vec<String> = self
+            .residuals
+            .iter()
+            .map(|x| format!("{x:+.digits$e}"))
+            .collect();
+        r.join(", ")
+    }
+
+    /// `47 % -> 65 %`: the share of points inside the range before and after, for datasets with one.
+    pub fn within_change(before: &TermValue, after: &TermValue) -> Option<String> {
+        let (a, b) = (before.within_range?, after.within_range?);
+        Some(format!("{:.0} % -> {:.0} %", 100.0 * a, 100.0 * b))
+    }
+}
+
 /// Every term at one parameter set.
 #[derive(Debug, Clone, Serialize)]
 pub struct JointEvaluation {
