@@ -10,8 +10,8 @@ use seatdyn::output::fitted_posture::{
 };
 use seatdyn::output::guard::ReadFiles;
 use seatdyn::validation::fit::{
-    fit, fit_joint, parse_param, total_iterations, FitOptions, FitProblem, FitReport, FitSpec,
-    JointProblem, JointReport, Target, TargetKind, Term, TermValue,
+    fit, fit_joint, held_out_is_fitted, parse_param, total_iterations, FitOptions, FitProblem,
+    FitReport, FitSpec, JointProblem, JointReport, Target, TargetKind, Term, TermValue,
 };
 
 /// Fit stiffness and damping values of a posture to targets, and write the fitted posture to a new file.
@@ -281,7 +281,19 @@ fn print_joint_summary(problem: &JointProblem, r: &JointReport) -> anyhow::Resul
         line("fitted", t, &r.before.terms[k], &r.after.terms[k])?;
     }
     for (k, t) in problem.held_out.iter().enumerate() {
-        line("held out", t, &r.before.held_out[k], &r.after.held_out[k])?;
+        let role = if held_out_is_fitted(problem, t) {
+            "held out*"
+        } else {
+            "held out"
+        };
+        line(role, t, &r.before.held_out[k], &r.after.held_out[k])?;
+    }
+    if problem
+        .held_out
+        .iter()
+        .any(|t| held_out_is_fitted(problem, t))
+    {
+        say!("* not independent: the dataset is also fitted in this posture or one sharing a parameter with it")?;
     }
     for l in start_lines(&r.starts, r.best) {
         say!("{l}")?;

@@ -10,8 +10,8 @@ use crate::model::parameters::{self, Edit, Parameter};
 use crate::model::yaml_index::YamlIndex;
 use crate::model::{LoadError, Model};
 use crate::validation::fit::{
-    EvaluationError, FitProblem, FitReport, JointProblem, JointReport, JointTermKind, StartResult,
-    Target, Term, TermValue,
+    held_out_is_fitted, EvaluationError, FitProblem, FitReport, JointProblem, JointReport,
+    JointTermKind, StartResult, Target, Term, TermValue,
 };
 
 /// Why a fitted posture cannot be written, or does not reproduce the fit.
@@ -446,8 +446,13 @@ pub fn joint_provenance(
                 &report.before.held_out[k],
                 &report.after.held_out[k],
             );
+            let note = if held_out_is_fitted(problem, t) {
+                " NOT INDEPENDENT: the dataset is also fitted above"
+            } else {
+                ""
+            };
             h.push(format!(
-                "  held out: {}",
+                "  held out: {}{note}",
                 line.trim_start_matches("dataset:")
             ));
         }

@@ -381,7 +381,7 @@ mod joint {
     use seatdyn::model::parameters::Parameter;
     use seatdyn::output::fitted_posture::write_joint_fitted;
     use seatdyn::validation::datasets::fitted_dataset_stems;
-    use seatdyn::validation::fit::{fit_joint, FitSpec, JointProblem};
+    use seatdyn::validation::fit::{fit_joint, held_out_is_fitted, FitSpec, JointProblem};
 
     use crate::common::{edited_example, model, read, write};
 
@@ -574,6 +574,13 @@ mod joint {
         let (a, b) = (short(&with), short(&without));
         assert_eq!(a.values, b.values);
         assert_eq!(a.after.held_out.len(), 2);
+        // b-am.csv is fitted on the variant, which shares the buttock with the example: not independent.
+        let flags: Vec<bool> = with
+            .held_out
+            .iter()
+            .map(|t| held_out_is_fitted(&with, t))
+            .collect();
+        assert_eq!(flags, [true, false]);
         assert!(b.after.held_out.is_empty());
     }
 

@@ -769,21 +769,27 @@ pub fn fit_joint(
     })
 }
 
-/// The spec's datasets fitted for posture `p` or for a posture sharing a parameter with it (their
-/// terms shaped its values), as `dataset:PATH` labels: what its provenance must name so that
-/// `seatdyn validate` marks those comparisons `fitted`.
+/// The datasets of the fitted terms that shaped posture `p`'s values: its own, and those of the postures
+/// sharing a parameter with it. What its provenance names as `dataset:PATH`, so that `seatdyn validate`
+/// marks those comparisons `fitted`; a held-out term on one of them is not independent evidence.
 pub fn fitted_datasets_of(problem: &JointProblem, p: usize) -> Vec<PathBuf> {
     let coupled = problem.coupled_postures(p);
     let mut out: Vec<PathBuf> = Vec::new();
-    for t in &problem.terms {
-        if let Some(d) = t
-            .dataset()
-            .filter(|_| coupled.contains(&t.posture) && t.weight > 0.0)
-        {
-            if !out.contains(&d.path) {
-                out.push(d.path.clone());
-            }
+    for t in problem
+        .terms
+        .iter()
+        .filter(|t| coupled.contains(&t.posture))
+    {
+        if let Some(d) = t.dataset().filter(|d| !out.contains(&d.path)) {
+            out.push(d.path.clone());
         }
     }
     out
+}
+
+/// Whether held-out term `t` compares a dataset that [`fitted_datasets_of`] its posture: then it is no
+/// independent evidence.
+pub fn held_out_is_fitted(problem: &JointProblem, t: &Term) -> bool {
+    t.dataset()
+        .is_some_and(|d| fitted_datasets_of(problem, t.posture).contains(&d.path))
 }

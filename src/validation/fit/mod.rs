@@ -21,8 +21,8 @@ use std::path::PathBuf;
 
 pub use bounds::{parse_param, Bounded};
 pub use joint::{
-    fit_joint, fitted_datasets_of, total_iterations, JointEvaluation, JointParam, JointProblem,
-    JointReport, Term, TermKind as JointTermKind, TermValue,
+    fit_joint, fitted_datasets_of, held_out_is_fitted, total_iterations, JointEvaluation,
+    JointParam, JointProblem, JointReport, Term, TermKind as JointTermKind, TermValue,
 };
 pub use objective::{Target, TargetKind};
 pub use search::{fit, IterationProgress};
