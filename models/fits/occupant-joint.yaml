@@ -63,7 +63,8 @@ terms:
   # (targets.yaml, static_apparent_mass) and takes the shared values.
   - {posture: normal-backrest-20, target: am_static, weight: 1}
 
-# Evaluated before and after, never in the cost.
+# Evaluated before and after, never in the cost. The STHT peak is not independent evidence: the shipped
+# occupant was fitted to it on normal-no-backrest (models/README.md); here it shows what the joint fit costs it.
 held_out:
   - {posture: normal-backrest-vertical, target: am_static}
   - {posture: normal-no-backrest, target: stht_peak_hz=5.0}

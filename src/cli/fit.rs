@@ -41,8 +41,27 @@ pub struct FitArgs {
     #[arg(required_unless_present = "spec", conflicts_with = "spec")]
     pub posture: Option<PathBuf>,
     /// A joint fit specification (YAML): several postures, shared and posture-specific parameters,
-    /// fitted and held-out terms, e.g. `models/fits/occupant-joint.yaml` (docs/fit.md, "Joint fits").
-    #[arg(long, conflicts_with_all = ["targets", "params", "output", "name"])]
+    /// fitted and held-out terms, e.g. `seatdyn fit --spec models/fits/occupant-joint.yaml --output-dir
+    /// target/fits/occupant-joint` (docs/fit.md, "Joint fits").
+    ///
+    /// The spec, paths relative to it:
+    ///   postures: [../../postures/normal-no-backrest.yaml, ../../postures/normal-backrest-vertical.yaml]
+    ///   shared:      # set in every posture that has the path; a list of paths is tied to one value
+    ///     - {path: couplings.ischial.normal.stiffness, bounds: [2e4, 1.5e5], source: "where the bounds come from"}
+    ///   specific:    # one posture's own
+    ///     - {posture: normal-backrest-vertical, path: couplings.lumbar_back.normal.stiffness, bounds: [2e3, 1e5], source: "ASSUMED ..."}
+    ///   terms:       # the cost: weight x (relative rms of |H| over the data in 0.5-20 Hz)^2 [+ range x (outside lower/upper)^2]
+    ///     - {posture: normal-no-backrest, dataset: ../../data/biodynamics/curves/wang-rakheja-boileau-2004-nvf-am.csv, weight: 1}
+    ///     - {posture: normal-backrest-vertical, target: am_static}
+    ///   held_out:    # reported before -> after, never in the cost
+    ///     - {posture: normal-no-backrest, target: stht_peak_hz=5.0}
+    ///   starts: 4
+    ///   seed: 1
+    ///   max_iters: 1000
+    ///   output: {dir: ../../target/fits/my-fit}   # suffix: -joint renames files and `name:`
+    ///
+    /// Writes every posture with its provenance, and fit-report.json, fit-parameters.csv, fit-terms.csv.
+    #[arg(long, verbatim_doc_comment, conflicts_with_all = ["targets", "params", "output", "name", "starts", "seed", "max_iters"])]
     pub spec: Option<PathBuf>,
     /// With --spec: the folder for the fitted postures and the report, instead of the spec's
     /// `output.dir` (created if missing).
