@@ -621,4 +621,48 @@ mod joint {
             assert!(err.contains("hint:"), "{err}");
         }
     }
+
+    #[test]
+    fn the_command_writes_every_posture_and_the_report_and_refuses_its_inputs() {
+        let dir = tempfile::tempdir().unwrap();
+        let spec = synthetic(dir.path(), "");
+        let text = read(&spec).replace("max_iters: 600", "max_iters: 5");
+        write(dir.path(), "spec.yaml", &text);
+        let run = |out_dir: &Path| {
+            std::process::Command::new(env!("CARGO_BIN_EXE_seatdyn"))
+                .args(["fit", "--spec"])
+                .arg(&spec)
+                .arg("--output-dir")
+                .arg(out_dir)
+                .output()
+                .unwrap()
+        };
+        let out = dir.path().join("fitted");
+        let o = run(&out);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let stdout = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            stdout.contains(
+                "shared couplings.ischial.normal.stiffness -> example-upright, example-variant"
+            ),
+            "{stdout}"
+        );
+        assert!(
+            stdout.contains("specific joints.lumbar.stiffness -> example-variant"),
+            "{stdout}"
+        );
+        for f in ["a.yaml", "b.yaml", "fit-parameters.csv", "fit-terms.csv"] {
+            assert!(out.join(f).is_file(), "{f} not written");
+        }
+        let json: serde_json::Value =
+            serde_json::from_str(&read(out.join("fit-report.json"))).unwrap();
+        assert_eq!(json["parameters"].as_array().unwrap().len(), 3);
+        assert_eq!(json["terms"].as_array().unwrap().len(), 4);
+        // Into the postures' own folder, names kept: that would overwrite the inputs.
+        let before = read(dir.path().join("a.yaml"));
+        let o = run(dir.path());
+        assert_eq!(o.status.code(), Some(2));
+        assert!(String::from_utf8_lossy(&o.stderr).contains("a.yaml"));
+        assert_eq!(read(dir.path().join("a.yaml")), before);
+    }
 }
