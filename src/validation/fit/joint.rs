@@ -481,6 +481,19 @@ fn load_postures(spec: &FitSpec) -> Result<Vec<Model>, FitError> {
                 .into());
         }
         let m = Model::load(path)?;
+        // The fitted postures are written as `<file stem><suffix>.yaml` into one folder.
+        let stem = |m: &Model| m.posture_file.file_stem().map(|s| s.to_os_string());
+        if models.iter().any(|o| stem(o) == stem(&m)) {
+            return Err(at
+                .error(
+                    format!(
+                        "two postures have the file name {}: their fitted files would collide in the output folder",
+                        path.display()
+                    ),
+                    "give the posture files different names",
+                )
+                .into());
+        }
         if models.iter().any(|o| o.name == m.name) {
             return Err(at
                 .error(
@@ -616,10 +629,13 @@ fn resolve_terms(specs: &[TermSpec], models: &[Model]) -> Result<Vec<Term>, FitE
                             )
                             .into());
                     }
-                    TermKind::Dataset {
-                        dataset: Box::new(dataset),
-                        range: *range,
-                    }
+                    (
+                        TermKind::Dataset {
+                            dataset: Box::new(dataset),
+                            range: *range,
+                        },
+                        1.0,
+                    )
                 }
                 TermSource::Target(text) => {
                     let target = Target::parse(text).map_err(|e| at.error(e.to_string(), "see docs/fit.md, \"Targets\""))?;
@@ -631,16 +647,22 @@ fn resolve_terms(specs: &[TermSpec], models: &[Model]) -> Result<Vec<Term>, FitE
                             )
                             .into());
                     }
-                    TermKind::Target(Target {
-                        weight: 1.0,
-                        ..target
-                    })
+                    // A `@W` in the target text multiplies the term's `weight`.
+                    let w = target.weight;
+                    (
+                        TermKind::Target(Target {
+                            weight: 1.0,
+                            ..target
+                        }),
+                        w,
+                    )
                 }
             };
+            let (kind, factor) = kind;
             Ok(Term {
                 posture,
                 kind,
-                weight: t.weight,
+                weight: t.weight * factor,
                 at: at.clone(),
             })
         })
