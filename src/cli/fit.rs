@@ -5,12 +5,13 @@ use std::sync::Arc;
 
 use seatdyn::model::Model;
 use seatdyn::output::fitted_posture::{
-    joint_output_path, joint_read_files, write_fitted, write_joint_fitted, write_joint_report,
+    joint_output_path, joint_read_files, start_lines, write_fitted, write_joint_fitted,
+    write_joint_report,
 };
 use seatdyn::output::guard::ReadFiles;
 use seatdyn::validation::fit::{
-    fit, fit_joint, parse_param, total_iterations, FitOptions, FitProblem, FitReport, FitSpec,
-    JointProblem, JointReport, Target, TargetKind, Term, TermValue,
+    fit, fit_joint, held_out_is_fitted, parse_param, total_iterations, FitOptions, FitProblem,
+    FitReport, FitSpec, JointProblem, JointReport, Target, TargetKind, Term, TermValue,
 };
 
 /// Fit stiffness and damping values of a posture to targets, and write the fitted posture to a new file.
@@ -40,8 +41,27 @@ pub struct FitArgs {
     #[arg(required_unless_present = "spec", conflicts_with = "spec")]
     pub posture: Option<PathBuf>,
     /// A joint fit specification (YAML): several postures, shared and posture-specific parameters,
-    /// fitted and held-out terms, e.g. `models/fits/occupant-joint.yaml` (docs/fit.md, "Joint fits").
-    #[arg(long, conflicts_with_all = ["targets", "params", "output", "name"])]
+    /// fitted and held-out terms, e.g. `seatdyn fit --spec models/fits/occupant-joint.yaml --output-dir
+    /// target/fits/occupant-joint` (docs/fit.md, "Joint fits").
+    ///
+    /// The spec, paths relative to it:
+    ///   postures: [../../postures/normal-no-backrest.yaml, ../../postures/normal-backrest-vertical.yaml]
+    ///   shared:      # set in every posture that has the path; a list of paths is tied to one value
+    ///     - {path: couplings.ischial.normal.stiffness, bounds: [2e4, 1.5e5], source: "where the bounds come from"}
+    ///   specific:    # one posture's own
+    ///     - {posture: normal-backrest-vertical, path: couplings.lumbar_back.normal.stiffness, bounds: [2e3, 1e5], source: "ASSUMED ..."}
+    ///   terms:       # the cost: weight x (relative rms of |H| over the data in 0.5-20 Hz)^2 [+ range x (outside lower/upper)^2]
+    ///     - {posture: normal-no-backrest, dataset: ../../data/biodynamics/curves/wang-rakheja-boileau-2004-nvf-am.csv, weight: 1}
+    ///     - {posture: normal-backrest-vertical, target: am_static}
+    ///   held_out:    # reported before -> after, never in the cost
+    ///     - {posture: normal-no-backrest, target: stht_peak_hz=5.0}
+    ///   starts: 4
+    ///   seed: 1
+    ///   max_iters: 1000
+    ///   output: {dir: ../../target/fits/my-fit}   # suffix: -joint renames files and `name:`
+    ///
+    /// Writes every posture with its provenance, and fit-report.json, fit-parameters.csv, fit-terms.csv.
+    #[arg(long, verbatim_doc_comment, conflicts_with_all = ["targets", "params", "output", "name", "starts", "seed", "max_iters"])]
     pub spec: Option<PathBuf>,
     /// With --spec: the folder for the fitted postures and the report, instead of the spec's
     /// `output.dir` (created if missing).
@@ -169,13 +189,8 @@ fn print_summary(r: &FitReport) -> anyhow::Result<()> {
         let res: Vec<String> = res.iter().map(|x| format!("{x:+.3e}")).collect();
         say!("{:<36} {:>8}  {}", t.label(), t.weight, res.join(", "))?;
     }
-    for (i, s) in r.starts.iter().enumerate() {
-        say!(
-            "start {i}: cost {:.6e} ({} evaluations){}",
-            s.cost,
-            s.evaluations,
-            if i == r.best { "  best" } else { "" }
-        )?;
+    for l in start_lines(&r.starts, r.best) {
+        say!("{l}")?;
     }
     let f = &r.fitted.features;
     say!(
@@ -271,18 +286,11 @@ fn print_joint_summary(problem: &JointProblem, r: &JointReport) -> anyhow::Resul
         let label = t.label();
         let label = label.rsplit('/').next().unwrap_or(&label).to_string();
         let rms = if b.relative_rms.is_nan() {
-            let r = |v: &TermValue| {
-                let r: Vec<String> = v.residuals.iter().map(|x| format!("{x:+.2e}")).collect();
-                r.join(", ")
-            };
-            format!("{} -> {}", r(b), r(a))
+            format!("{} -> {}", b.residual_text(2), a.residual_text(2))
         } else {
             format!("{:.4} -> {:.4}", b.relative_rms, a.relative_rms)
         };
-        let within = match (b.within_range, a.within_range) {
-            (Some(x), Some(y)) => format!("{:.0} % -> {:.0} %", 100.0 * x, 100.0 * y),
-            _ => "-".into(),
-        };
+        let within = TermValue::within_change(b, a).unwrap_or_else(|| "-".into());
         say!(
             "{role:<9} {:<26} {label:<48} {rms:>17}  {within}",
             names[t.posture]
@@ -292,15 +300,22 @@ fn print_joint_summary(problem: &JointProblem, r: &JointReport) -> anyhow::Resul
         line("fitted", t, &r.before.terms[k], &r.after.terms[k])?;
     }
     for (k, t) in problem.held_out.iter().enumerate() {
-        line("held out", t, &r.before.held_out[k], &r.after.held_out[k])?;
+        let role = if held_out_is_fitted(problem, t) {
+            "held out*"
+        } else {
+            "held out"
+        };
+        line(role, t, &r.before.held_out[k], &r.after.held_out[k])?;
     }
-    for (i, s) in r.starts.iter().enumerate() {
-        say!(
-            "start {i}: cost {:.6e} ({} evaluations){}",
-            s.cost,
-            s.evaluations,
-            if i == r.best { "  best" } else { "" }
-        )?;
+    if problem
+        .held_out
+        .iter()
+        .any(|t| held_out_is_fitted(problem, t))
+    {
+        say!("* not independent: the dataset is also fitted in this posture or one sharing a parameter with it")?;
+    }
+    for l in start_lines(&r.starts, r.best) {
+        say!("{l}")?;
     }
     say!(
         "\ncost {:.6e} -> {:.6e}; {} evaluations in {:.2} s ({:.0} per second)",

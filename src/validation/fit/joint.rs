@@ -124,6 +124,24 @@ pub struct TermValue {
     pub cost: f64,
 }
 
+impl TermValue {
+    /// The residuals, comma-separated, in scientific notation with `digits` decimals.
+    pub fn residual_text(&self, digits: usize) -> String {
+        let r: Vec<String> = self
+            .residuals
+            .iter()
+            .map(|x| format!("{x:+.digits$e}"))
+            .collect();
+        r.join(", ")
+    }
+
+    /// `47 % -> 65 %`: the share of points inside the range before and after, for datasets with one.
+    pub fn within_change(before: &TermValue, after: &TermValue) -> Option<String> {
+        let (a, b) = (before.within_range?, after.within_range?);
+        Some(format!("{:.0} % -> {:.0} %", 100.0 * a, 100.0 * b))
+    }
+}
+
 /// Every term at one parameter set.
 #[derive(Debug, Clone, Serialize)]
 pub struct JointEvaluation {
@@ -134,6 +152,9 @@ pub struct JointEvaluation {
     /// Σ of the fitted terms' costs (the held-out ones never count).
     pub cost: f64,
 }
+
+/// A term's value and where it goes: (held out?, index in its list, value).
+type Placed = (bool, usize, TermValue);
 
 /// What one posture's evaluation computes: the FRF frequencies and inputs, and whether the features.
 #[derive(Debug, Clone, Default)]
@@ -245,7 +266,7 @@ impl JointProblem {
         plan: &[Plan],
         with_held_out: bool,
     ) -> Result<JointEvaluation, FitError> {
-        let per_posture: Vec<Result<Vec<(bool, usize, TermValue)>, FitError>> = models
+        let per_posture: Vec<Result<Vec<Placed>, FitError>> = models
             .into_par_iter()
             .enumerate()
             .map(|(p, model)| {
@@ -297,7 +318,7 @@ impl JointProblem {
         model: Model,
         plan: &Plan,
         with_held_out: bool,
-    ) -> Result<Vec<(bool, usize, TermValue)>, EvaluationError> {
+    ) -> Result<Vec<Placed>, EvaluationError> {
         let used = |list: &[Term]| list.iter().any(|t| t.posture == p);
         if !(used(&self.terms) || with_held_out && used(&self.held_out)) {
             return Ok(Vec::new()); // a posture without terms here costs nothing to skip
@@ -460,6 +481,19 @@ fn load_postures(spec: &FitSpec) -> Result<Vec<Model>, FitError> {
                 .into());
         }
         let m = Model::load(path)?;
+        // The fitted postures are written as `<file stem><suffix>.yaml` into one folder.
+        let stem = |m: &Model| m.posture_file.file_stem().map(|s| s.to_os_string());
+        if models.iter().any(|o| stem(o) == stem(&m)) {
+            return Err(at
+                .error(
+                    format!(
+                        "two postures have the file name {}: their fitted files would collide in the output folder",
+                        path.display()
+                    ),
+                    "give the posture files different names",
+                )
+                .into());
+        }
         if models.iter().any(|o| o.name == m.name) {
             return Err(at
                 .error(
@@ -595,10 +629,13 @@ fn resolve_terms(specs: &[TermSpec], models: &[Model]) -> Result<Vec<Term>, FitE
                             )
                             .into());
                     }
-                    TermKind::Dataset {
-                        dataset: Box::new(dataset),
-                        range: *range,
-                    }
+                    (
+                        TermKind::Dataset {
+                            dataset: Box::new(dataset),
+                            range: *range,
+                        },
+                        1.0,
+                    )
                 }
                 TermSource::Target(text) => {
                     let target = Target::parse(text).map_err(|e| at.error(e.to_string(), "see docs/fit.md, \"Targets\""))?;
@@ -610,16 +647,22 @@ fn resolve_terms(specs: &[TermSpec], models: &[Model]) -> Result<Vec<Term>, FitE
                             )
                             .into());
                     }
-                    TermKind::Target(Target {
-                        weight: 1.0,
-                        ..target
-                    })
+                    // A `@W` in the target text multiplies the term's `weight`.
+                    let w = target.weight;
+                    (
+                        TermKind::Target(Target {
+                            weight: 1.0,
+                            ..target
+                        }),
+                        w,
+                    )
                 }
             };
+            let (kind, factor) = kind;
             Ok(Term {
                 posture,
                 kind,
-                weight: t.weight,
+                weight: t.weight * factor,
                 at: at.clone(),
             })
         })
@@ -748,21 +791,27 @@ pub fn fit_joint(
     })
 }
 
-/// The spec's datasets fitted for posture `p` or for a posture sharing a parameter with it (their
-/// terms shaped its values), as `dataset:PATH` labels: what its provenance must name so that
-/// `seatdyn validate` marks those comparisons `fitted`.
+/// The datasets of the fitted terms that shaped posture `p`'s values: its own, and those of the postures
+/// sharing a parameter with it. What its provenance names as `dataset:PATH`, so that `seatdyn validate`
+/// marks those comparisons `fitted`; a held-out term on one of them is not independent evidence.
 pub fn fitted_datasets_of(problem: &JointProblem, p: usize) -> Vec<PathBuf> {
     let coupled = problem.coupled_postures(p);
     let mut out: Vec<PathBuf> = Vec::new();
-    for t in &problem.terms {
-        if let Some(d) = t
-            .dataset()
-            .filter(|_| coupled.contains(&t.posture) && t.weight > 0.0)
-        {
-            if !out.contains(&d.path) {
-                out.push(d.path.clone());
-            }
+    for t in problem
+        .terms
+        .iter()
+        .filter(|t| coupled.contains(&t.posture))
+    {
+        if let Some(d) = t.dataset().filter(|d| !out.contains(&d.path)) {
+            out.push(d.path.clone());
         }
     }
     out
+}
+
+/// Whether held-out term `t` compares a dataset that [`fitted_datasets_of`] its posture: then it is no
+/// independent evidence.
+pub fn held_out_is_fitted(problem: &JointProblem, t: &Term) -> bool {
+    t.dataset()
+        .is_some_and(|d| fitted_datasets_of(problem, t.posture).contains(&d.path))
 }
