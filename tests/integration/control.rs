@@ -59,6 +59,16 @@ preload: hold
     )
 }
 
+/// An actuator block between the quarter car's body and wheel: `extra` lines at the actuator's level
+/// (`tau`, `limit`), then the controller's lines after `type:` and `sensor: body`.
+fn actuator(name: &str, extra: &str, kind: &str, controller: &str) -> String {
+    let extra: String = extra.lines().map(|l| format!("    {l}\n")).collect();
+    let controller: String = controller.lines().map(|l| format!("\n      {l}")).collect();
+    format!(
+        "  - name: {name}\n    a: {{ link: body }}\n    b: {{ link: wheel }}\n{extra}    controller:\n      type: {kind}\n      sensor: body{controller}"
+    )
+}
+
 fn load(text: &str) -> Result<Model, seatdyn::model::LoadError> {
     Model::from_texts(Path::new("qc-control.yaml"), text, &read(QUARTER_URDF))
 }
@@ -129,18 +139,11 @@ fn assert_same_roots(expected: &[Complex<f64>], got: &[Complex<f64>], tol: f64) 
 #[test]
 fn pid_quarter_car_closed_loop_poles_are_the_roots_of_its_characteristic_polynomial() {
     let (kp, ti, td, tau) = (3000.0, 0.5, 0.01, 0.02);
-    let text = quarter_car(&format!(
-        "  - name: active
-    a: {{ link: body }}
-    b: {{ link: wheel }}
-    tau: {tau}
-    controller:
-      type: pid
-      sensor: body
-      measure: velocity
-      kp: {kp}
-      ti: {ti}
-      td: {td}"
+    let text = quarter_car(&actuator(
+        "active",
+        &format!("tau: {tau}"),
+        "pid",
+        &format!("measure: velocity\nkp: {kp}\nti: {ti}\ntd: {td}"),
     ));
     let sys = system(&text);
     let a = state_matrix(&linearise(&sys)).expect("state matrix");
@@ -177,35 +180,13 @@ fn mass_with_lag(m: f64, k: f64, c: f64, tau: f64) -> String {
         "<robot name=\"m\"><link name=\"mass\"><inertial><origin xyz=\"0 0 0\"/><mass value=\"{m}\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"1\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link></robot>"
     );
     let posture = format!(
-        "schema: 1
-name: mass-with-lag
-model: m.urdf
-root: {{ link: mass, position: [0.0, 0.0, 0.5], free: [z] }}
-joints: {{}}
-supports:
-  ground: {{ input: ground }}
-couplings:
-  - name: mount
-    a: {{ link: mass }}
-    b: {{ support: ground }}
-    normal: {{ stiffness: {k}, damping: {c} }}
-inputs:
-  ground: [z]
-sensors:
-  mass: {{ link: mass }}
-actuators:
-  - name: push
-    a: {{ link: mass }}
-    b: {{ support: ground }}
-    tau: {tau}
-    controller:
-      type: pid
-      sensor: mass
-      measure: displacement
-      kp: 1.0
-      ti: 0.3
-preload: hold
-"
+        "schema: 1\nname: mass-with-lag\nmodel: m.urdf\n\
+         root: {{ link: mass, position: [0.0, 0.0, 0.5], free: [z] }}\njoints: {{}}\n\
+         supports: {{ ground: {{ input: ground }} }}\ninputs: {{ ground: [z] }}\n\
+         couplings: [{{ name: mount, a: {{ link: mass }}, b: {{ support: ground }}, normal: {{ stiffness: {k}, damping: {c} }} }}]\n\
+         sensors: {{ mass: {{ link: mass }} }}\n\
+         actuators:\n  - name: push\n    a: {{ link: mass }}\n    b: {{ support: ground }}\n    tau: {tau}\n\
+         \x20   controller:\n      type: pid\n      sensor: mass\n      measure: displacement\n      kp: 1.0\n      ti: 0.3\n"
     );
     format!("{urdf}\n---SPLIT---\n{posture}")
 }
@@ -316,16 +297,11 @@ fn a_saturated_actuator_never_exceeds_its_limit() {
 #[test]
 fn the_semi_active_damper_stays_between_its_bounds_and_only_dissipates() {
     let (c_min, c_max) = (300.0, 4000.0);
-    let text = quarter_car(&format!(
-        "  - name: damper
-    a: {{ link: body }}
-    b: {{ link: wheel }}
-    controller:
-      type: semi-active
-      sensor: body
-      c_sky: 3000.0
-      c_min: {c_min}
-      c_max: {c_max}"
+    let text = quarter_car(&actuator(
+        "damper",
+        "",
+        "semi-active",
+        &format!("c_sky: 3000.0\nc_min: {c_min}\nc_max: {c_max}"),
     ));
     let sys = system(&text);
     let w = 2.0 * std::f64::consts::PI * 3.0;
@@ -363,33 +339,32 @@ fn the_semi_active_damper_stays_between_its_bounds_and_only_dissipates() {
 
 #[test]
 fn bad_actuator_specs_are_refused_at_their_line() {
-    let pid = |extra: &str| {
-        format!(
-            "  - name: active
-    a: {{ link: body }}
-    b: {{ link: wheel }}
-    controller:
-      type: pid
-      sensor: body
-{extra}"
-        )
-    };
+    let pid = |extra: &str| actuator("active", "", "pid", extra);
+    let semi = |extra: &str, controller: &str| actuator("d", extra, "semi-active", controller);
     let cases = [
-        (pid("      kp: -5.0"), "kp", "      kp: -5.0"),
-        (pid("      kp: 1.0\n      measure: acceleration\n      td: 0.1"), "jerk", "      td: 0.1"),
-        (pid("      kp: 1.0\n      c_min: 3.0"), "does not apply", "      c_min: 3.0"),
+        (pid("kp: -5.0"), "kp", "      kp: -5.0"),
         (
-            pid("      kp: 1.0").replace("sensor: body", "sensor: head"),
+            pid("kp: 1.0\nmeasure: acceleration\ntd: 0.1"),
+            "jerk",
+            "      td: 0.1",
+        ),
+        (
+            pid("kp: 1.0\nc_min: 3.0"),
+            "does not apply",
+            "      c_min: 3.0",
+        ),
+        (
+            pid("kp: 1.0").replace("sensor: body", "sensor: head"),
             "sensor `head` does not exist",
             "      sensor: head",
         ),
         (
-            "  - name: d\n    a: { link: body }\n    b: { link: wheel }\n    tau: 0.1\n    controller:\n      type: semi-active\n      sensor: body\n      c_sky: 1.0\n      c_min: 1.0\n      c_max: 2.0".to_string(),
+            semi("tau: 0.1", "c_sky: 1.0\nc_min: 1.0\nc_max: 2.0"),
             "no `tau`",
             "    tau: 0.1",
         ),
         (
-            "  - name: d\n    a: { link: body }\n    b: { link: wheel }\n    controller:\n      type: semi-active\n      sensor: body\n      c_sky: 1.0\n      c_min: 5.0\n      c_max: 2.0".to_string(),
+            semi("", "c_sky: 1.0\nc_min: 5.0\nc_max: 2.0"),
             "below c_min",
             "      c_max: 2.0",
         ),
@@ -411,16 +386,11 @@ fn acceleration_feedback_without_lag_enters_the_mass_matrix_and_its_poles_match(
     // F = −K (a_b + v_b/T_i) on the body, −F on the wheel, no lag: q̈ feeds back into the wheel's row, so
     // M is unsymmetric (the state matrix takes its descriptor form and the FRF its direct solve).
     let (k, ti) = (60.0, 0.2);
-    let text = quarter_car(&format!(
-        "  - name: active
-    a: {{ link: body }}
-    b: {{ link: wheel }}
-    controller:
-      type: pid
-      sensor: body
-      measure: acceleration
-      kp: {k}
-      ti: {ti}"
+    let text = quarter_car(&actuator(
+        "active",
+        "",
+        "pid",
+        &format!("measure: acceleration\nkp: {k}\nti: {ti}"),
     ));
     let sys = system(&text);
     let lin = linearise(&sys);
