@@ -42,7 +42,7 @@ pub fn state_matrix(lin: &LinearModel) -> Option<DMatrix<f64>> {
     let first_order: Vec<usize> = (0..n)
         .filter(|&j| (0..n).all(|i| lin.m[(i, j)] == 0.0))
         .collect();
-    if first_order != massless || lin.m != lin.m.transpose() {
+    if first_order != massless || !is_symmetric(&lin.m) {
         // An acceleration feedback (crate::control) puts q̈ into a first-order row or makes M
         // unsymmetric: the general descriptor form.
         return descriptor_state_matrix(lin, &first_order);
@@ -90,6 +90,13 @@ pub fn state_matrix(lin: &LinearModel) -> Option<DMatrix<f64>> {
         }
     }
     Some(a)
+}
+
+/// Whether M is symmetric to round-off (the dual-number tangent of a tree's kinetic energy is, up to a
+/// few ulps; a controller's acceleration feedback is not).
+pub fn is_symmetric(m: &DMatrix<f64>) -> bool {
+    let scale = m.amax();
+    (m - m.transpose()).amax() <= 1e-12 * scale
 }
 
 /// The state matrix over x = [δq; δq̇_a] of any linear model whose first-order coordinates b (zero

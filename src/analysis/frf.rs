@@ -178,7 +178,7 @@ pub fn frequency_response(
     // Modal superposition needs the second-order state [δq; δq̇]; a model with massless series nodes
     // (a reduced state) is solved directly, which is exact too.
     // An unsymmetric M (acceleration feedback of a controller) is solved directly too.
-    let eig = eig.filter(|e| e.v.nrows() == 2 * lin.ndof() && lin.m == lin.m.transpose());
+    let eig = eig.filter(|e| e.v.nrows() == 2 * lin.ndof() && super::eigen::is_symmetric(&lin.m));
     let use_modal = match (method, &eig) {
         (Method::Modal, Some(_)) => true,
         (Method::Modal, None) => return Err(FrfError::NoModes),

@@ -6,6 +6,7 @@ use seatdyn::analysis::linear::LinearModel;
 use seatdyn::analysis::linearise;
 use seatdyn::analysis::monitor::limits_at_rest;
 use seatdyn::mechanics::System;
+use seatdyn::model::DofKind;
 
 /// Load a posture, validate it, and show what the engine sees.
 ///
@@ -56,11 +57,17 @@ fn print_report(sys: &System, lin: &LinearModel) -> anyhow::Result<()> {
     let m = &sys.model;
     let weight = m.total_mass() * m.gravity;
     say!("posture   {} ({})", m.name, m.posture_file.display())?;
-    let nodes = m.ndof() - m.body_dofs();
-    let nodes = match nodes {
+    let is_control = |d: &seatdyn::model::Dof| matches!(d.kind, DofKind::Control { .. });
+    let states = m.dofs.iter().filter(|d| is_control(d)).count();
+    let nodes = m.ndof() - m.body_dofs() - states;
+    let plural = |k: usize| if k == 1 { "" } else { "s" };
+    let mut nodes = match nodes {
         0 => String::new(),
-        k => format!(" + {k} series node{}", if k == 1 { "" } else { "s" }),
+        k => format!(" + {k} series node{}", plural(k)),
     };
+    if states > 0 {
+        nodes += &format!(" + {states} controller state{}", plural(states));
+    }
     say!(
         "model     {} — {} bodies, {} degrees of freedom{nodes}, {:.2} kg",
         m.urdf_file.display(),
@@ -71,7 +78,15 @@ fn print_report(sys: &System, lin: &LinearModel) -> anyhow::Result<()> {
     say!("preload   {:?}", m.preload)?;
     say!("\ncoordinates (equilibrium; posture)")?;
     for (i, d) in m.dofs.iter().enumerate() {
-        let (eq, p, unit) = if d.is_angle() {
+        let (eq, p, unit) = if is_control(d) {
+            // A lagged force (N) or a displacement's integral (m·s).
+            let unit = if d.name.ends_with(".force") {
+                "N"
+            } else {
+                "m·s"
+            };
+            (sys.equilibrium[i], m.posture[i], unit)
+        } else if d.is_angle() {
             (
                 sys.equilibrium[i].to_degrees(),
                 m.posture[i].to_degrees(),

@@ -470,3 +470,31 @@ fn travel_and_force_table() {
         }
     }
 }
+
+#[test]
+fn the_shipped_gains_are_what_seatdyn_tune_gives() {
+    let model = super::common::model(ACTIVE);
+    let index = find_actuator(&model, "active").unwrap();
+    let u = ultimate(&model, index).unwrap();
+    let g = Rule::NoOvershoot.gains(u.gain, u.period);
+    let seatdyn::control::Controller::Pid { kp, ti, td, .. } = model.actuators[index].controller
+    else {
+        panic!("not a PID");
+    };
+    // The posture holds them to 7 significant digits.
+    for (shipped, tuned) in [(kp, g.kp), (ti.unwrap(), g.ti), (td, g.td)] {
+        assert!(
+            (shipped - tuned).abs() <= 1e-6 * tuned,
+            "{shipped} vs {tuned}"
+        );
+    }
+    // The CLI refuses to write over its input, and leaves it as it was.
+    let before = read(ACTIVE);
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_seatdyn"))
+        .args(["tune", ACTIVE, "--actuator", "active", "-o", ACTIVE])
+        .current_dir(super::common::repo("."))
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert_eq!(before, read(ACTIVE));
+}
