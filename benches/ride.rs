@@ -1,14 +1,11 @@
-//! Ride benchmarks (issue 11, "Performance"): `ride --spectral` of the quarter and the half car on an
-//! ISO 8608 class C road at 20 m/s over 2001 frequencies (FRF of every sensor to every axle, the axle
-//! cross-spectra, the weighted integrals), a spectral sweep of 8 classes × 7 speeds of the half car, and
-//! the half car's time domain over a bump, exactly 10 s simulated at dt = 1 ms (a profile has no fade-in:
-//! the ratio to real time is 10 s / the time shown).
-//!
-//! The same three on the shipped assembly (issue 11's performance rows): the half car with the 14-DoF
-//! normal-backrest-20 occupant on its seat (postures/vehicles/half-car-normal-backrest-20.yaml,
-//! 18 DoF): `ride --spectral` over 2001 frequencies (target ≤ 5 ms), the time domain over exactly 10 s at
-//! dt = 1 ms on one thread (target ≥ 200× real time: ≤ 50 ms), and the 8 classes × 7 speeds spectral
-//! sweep on a pool of 2 threads (target ≤ 2 s).
+//! Ride benchmarks (issue 11, "Performance"), each on the quarter car, the half car and the shipped
+//! assembly (the half car with the 14-DoF normal-backrest-20 occupant on its seat,
+//! postures/vehicles/half-car-normal-backrest-20.yaml, 18 DoF), whose targets the issue gives:
+//! `ride --spectral` on an ISO 8608 class C road at 20 m/s over 2001 frequencies (FRF of every sensor to
+//! every axle, the axle cross-spectra, the weighted integrals; target ≤ 5 ms), a spectral sweep of 8
+//! classes × 7 speeds on a pool of 2 threads (target ≤ 2 s), and the time domain over a bump, exactly 10 s
+//! simulated at dt = 1 ms on one thread (a profile has no fade-in: the ratio to real time is 10 s / the
+//! time shown; target ≥ 200×, i.e. ≤ 50 ms).
 //!
 //! Run: `cargo bench --bench ride`. The vehicle is prepared (equilibrium, linearisation, axles) outside
 //! the timed part, as a sweep does once for all its cells. With `SEATDYN_DUMP=1` the assembly's linear
@@ -25,6 +22,8 @@ use seatdyn::model::Model;
 use seatdyn::ride::sweep::{evaluate, sweep, RideMethod, Vehicle};
 use seatdyn::validation::sensitivity::Shard;
 
+const ASSEMBLY: &str = "half-car-normal-backrest-20";
+
 fn main() {
     if std::env::var_os("SEATDYN_DUMP").is_some() {
         let path = dump();
@@ -36,8 +35,6 @@ fn main() {
     divan::main();
 }
 
-const ASSEMBLY: &str = "half-car-normal-backrest-20";
-
 fn system(name: &str) -> System {
     let path =
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("postures/vehicles/{name}.yaml"));
@@ -46,62 +43,20 @@ fn system(name: &str) -> System {
 
 const SPECTRAL: RideMethod = RideMethod::Spectral { points: 2001 };
 
-#[divan::bench(args = ["quarter-car", "half-car"])]
-fn spectral(bencher: Bencher, name: &str) {
+/// The vehicles: the quarter and half car alone, and the half car with the seat and the occupant.
+const VEHICLES: [&str; 3] = ["quarter-car", "half-car", ASSEMBLY];
+
+#[divan::bench(args = VEHICLES)]
+fn ride_spectral(bencher: Bencher, name: &str) {
     let sys = system(name);
     let vehicle = Vehicle::new(&sys).expect("a vehicle");
     let road = RoadSpec::parse("iso8608:C").expect("a road");
     bencher.bench(|| black_box(evaluate(&vehicle, &road, 20.0, SPECTRAL, None).expect("ride")));
 }
 
-#[divan::bench(sample_count = 5)]
-fn spectral_sweep_8_classes_7_speeds(bencher: Bencher) {
-    let sys = system("half-car");
-    let vehicle = Vehicle::new(&sys).expect("a vehicle");
-    let roads = RoadSpec::parse_list("A,B,C,D,E,F,G,H").expect("roads");
-    let speeds: Vec<f64> = (0..7).map(|i| 10.0 + 5.0 * i as f64).collect();
-    bencher.bench(|| {
-        black_box(sweep(&vehicle, &roads, &speeds, SPECTRAL, None, Shard::ALL).expect("sweep"))
-    });
-}
-
-#[divan::bench(sample_count = 3)]
-fn time_domain_half_car_10s(bencher: Bencher) {
-    let sys = system("half-car");
-    let vehicle = Vehicle::new(&sys).expect("a vehicle");
-    let road = RoadSpec::parse("bump:height=0.05,length=0.5").expect("a road");
-    let method = RideMethod::Time {
-        duration: Some(10.0),
-        seed: 1,
-        dt: 1e-3,
-    };
-    bencher.bench(|| black_box(evaluate(&vehicle, &road, 20.0, method, None).expect("ride")));
-}
-
-#[divan::bench]
-fn assembly_spectral_2001_points(bencher: Bencher) {
-    let sys = system(ASSEMBLY);
-    let vehicle = Vehicle::new(&sys).expect("a vehicle");
-    let road = RoadSpec::parse("iso8608:C").expect("a road");
-    bencher.bench(|| black_box(evaluate(&vehicle, &road, 20.0, SPECTRAL, None).expect("ride")));
-}
-
-#[divan::bench(sample_count = 5)]
-fn assembly_time_domain_10s(bencher: Bencher) {
-    let sys = system(ASSEMBLY);
-    let vehicle = Vehicle::new(&sys).expect("a vehicle");
-    let road = RoadSpec::parse("bump:height=0.03,length=0.5").expect("a road");
-    let method = RideMethod::Time {
-        duration: Some(10.0),
-        seed: 1,
-        dt: 1e-3,
-    };
-    bencher.bench(|| black_box(evaluate(&vehicle, &road, 20.0, method, None).expect("ride")));
-}
-
-#[divan::bench(sample_count = 3)]
-fn assembly_sweep_8_classes_7_speeds_2_threads(bencher: Bencher) {
-    let sys = system(ASSEMBLY);
+#[divan::bench(args = &VEHICLES[1..], sample_count = 3)]
+fn sweep_8_classes_7_speeds_2_threads(bencher: Bencher, name: &str) {
+    let sys = system(name);
     let vehicle = Vehicle::new(&sys).expect("a vehicle");
     let roads = RoadSpec::parse_list("A,B,C,D,E,F,G,H").expect("roads");
     let speeds: Vec<f64> = (0..7).map(|i| 10.0 + 5.0 * i as f64).collect();
@@ -114,6 +69,19 @@ fn assembly_sweep_8_classes_7_speeds_2_threads(bencher: Bencher) {
             black_box(sweep(&vehicle, &roads, &speeds, SPECTRAL, None, Shard::ALL).expect("sweep"))
         })
     });
+}
+
+#[divan::bench(args = &VEHICLES[1..], sample_count = 5)]
+fn time_domain_bump_10s(bencher: Bencher, name: &str) {
+    let sys = system(name);
+    let vehicle = Vehicle::new(&sys).expect("a vehicle");
+    let road = RoadSpec::parse("bump:height=0.05,length=0.5").expect("a road");
+    let method = RideMethod::Time {
+        duration: Some(10.0),
+        seed: 1,
+        dt: 1e-3,
+    };
+    bencher.bench(|| black_box(evaluate(&vehicle, &road, 20.0, method, None).expect("ride")));
 }
 
 /// Writes the assembly's linear model, axles, road and spectral ride (class C, 20 m/s) for the peer.

@@ -1,30 +1,30 @@
 #!/usr/bin/env bash
-# seatdyn's spectral ride of the shipped assembly (benches/ride.rs, assembly_spectral_2001_points) against
+# seatdyn's spectral ride of the shipped assembly (benches/ride.rs, ride_spectral on
+# half-car-normal-backrest-20) against
 # numpy + scipy.signal (benches/peers/ride_scipy.py) on the same matrices, in one run, both pinned to one
 # core (taskset -c 0), OpenBLAS single-threaded. Prints the times, the ratio and how far the two results
 # are apart; docs/performance.md records the numbers. Usage: bash benches/peers/run_ride_comparison.sh
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-
-pin=(taskset -c 0)
-if ! command -v taskset >/dev/null 2>&1; then
-    echo "run_ride_comparison: taskset not found, running unpinned" >&2
-    pin=()
-fi
-
+# One core for both sides (taskset), or unpinned where there is no taskset.
+on_one_core() {
+    if command -v taskset >/dev/null 2>&1; then taskset -c 0 "$@"; else "$@"; fi
+}
+tmp_dir=$(mktemp -d)
+trap 'rm -rf "$tmp_dir"' EXIT
 python3 -c 'import numpy, scipy' 2>/dev/null || python3 -m pip install --quiet numpy scipy
 
 # Build on both cores first, then time pinned to one.
 cargo bench --bench ride --no-run
-SEATDYN_DUMP=1 "${pin[@]}" cargo bench --bench ride -- assembly_spectral --color never | tee "$work/seatdyn.txt"
+SEATDYN_DUMP=1 on_one_core cargo bench --bench ride -- ride_spectral --color never \
+    | tee "$tmp_dir/seatdyn.txt"
 
-env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 \
-    "${pin[@]}" python3 benches/peers/ride_scipy.py > "$work/scipy.json"
+# OPENBLAS_CORETYPE / OPENBLAS_L2_SIZE (set on some machines for old OpenBLAS builds) slow a current numpy.
+on_one_core env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 \
+    python3 benches/peers/ride_scipy.py > "$tmp_dir/scipy.json"
 
-python3 - "$work/seatdyn.txt" "$work/scipy.json" <<'PY'
+python3 - "$tmp_dir/seatdyn.txt" "$tmp_dir/scipy.json" <<'PY'
 import json, re, sys
 
 UNITS = {"ns": 1e-9, "µs": 1e-6, "us": 1e-6, "ms": 1e-3, "s": 1.0}
@@ -35,8 +35,8 @@ def sec(t):
 
 fast = med = None
 for line in open(sys.argv[1], encoding="utf-8"):
-    if "assembly_spectral_2001_points" in line:
-        cells = [c.strip() for c in line.split("assembly_spectral_2001_points", 1)[1].split("│")]
+    if "half-car-normal-backrest-20" in line:
+        cells = [c.strip() for c in line.split("half-car-normal-backrest-20", 1)[1].split("│")]
         fast, med = sec(cells[0]), sec(cells[2])
 py = json.load(open(sys.argv[2]))
 print()

@@ -222,7 +222,7 @@ fn record_ride(
     let mut kept = Trajectory::default();
     let mut k = 0usize;
     let result = evaluate_observed(vehicle, road, speed, method, exposure_h, &mut |s| {
-        if k % stride == 0 {
+        if k.is_multiple_of(stride) {
             kept.samples.push(s.clone());
         }
         k += 1;

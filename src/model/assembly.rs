@@ -14,7 +14,7 @@ use std::path::Path;
 use indexmap::IndexMap;
 use serde::Deserialize;
 
-use super::build::{fallback_line, yaml_error};
+use super::build::{key_error, yaml_error};
 use super::error::{name_list, LoadError};
 use super::posture::{SpringSpec, SCHEMA_VERSION};
 use super::yaml_index::YamlIndex;
@@ -119,11 +119,7 @@ struct Source<'a> {
 
 impl Source<'_> {
     fn err(&self, key: &str, msg: impl Into<String>) -> LoadError {
-        let (line, column) = match self.index.find(key) {
-            Some((l, c)) => (l, Some(c)),
-            None => (fallback_line(self.text, key), None),
-        };
-        LoadError::at(self.path, Some(line), column, msg)
+        key_error(self.path, self.text, &self.index, key, msg)
     }
 
     fn finite(&self, key: &str, v: f64, max: f64) -> Result<f64, LoadError> {

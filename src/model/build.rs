@@ -27,11 +27,7 @@ impl Posture<'_> {
     /// has not seen the key (flow-style documents, odd indentation), the first line that mentions the key's
     /// last name is used, and line 1 as the last resort: every error must carry a line.
     fn err(&self, key: &str, msg: impl Into<String>) -> LoadError {
-        let (line, column) = match self.index.find(key) {
-            Some((l, c)) => (l, Some(c)),
-            None => (fallback_line(self.text, key), None),
-        };
-        LoadError::at(self.path, Some(line), column, msg)
+        key_error(self.path, self.text, &self.index, key, msg)
     }
 
     /// A finite number of plausible size. Huge values (`1e308`) are rejected along with inf and NaN: they
@@ -405,7 +401,22 @@ fn second_document_line(text: &str) -> usize {
 }
 
 /// The first line that mentions the last name of `key` followed by a colon, or 1.
-pub(super) fn fallback_line(text: &str, key: &str) -> usize {
+/// An error at the line of `key` (a dotted path) of the YAML file `path` (see `Posture::err`).
+pub(super) fn key_error(
+    path: &Path,
+    text: &str,
+    index: &YamlIndex,
+    key: &str,
+    msg: impl Into<String>,
+) -> LoadError {
+    let (line, column) = match index.find(key) {
+        Some((l, c)) => (l, Some(c)),
+        None => (fallback_line(text, key), None),
+    };
+    LoadError::at(path, Some(line), column, msg)
+}
+
+fn fallback_line(text: &str, key: &str) -> usize {
     let name = key
         .rsplit('.')
         .find(|p| !p.is_empty() && !p.bytes().all(|b| b.is_ascii_digit()))

@@ -101,7 +101,7 @@ pub fn evaluate_observed(
         }
         RideMethod::Time { duration, seed, dt } => {
             let opts = TimeOptions { duration, seed, dt };
-            let r = super::time::ride_observed(
+            let r = super::time::ride(
                 vehicle.sys,
                 &vehicle.lin,
                 &vehicle.axles,

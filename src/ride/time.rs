@@ -164,21 +164,9 @@ pub struct TimeRide {
     pub road_loads: Vec<RoadLoad>,
 }
 
-/// Steps `sys` over the road and evaluates every responding sensor direction.
+/// Steps `sys` over the road and evaluates every responding sensor direction, handing every sample of
+/// the run (fade-in and settling included) to `observe` (a recording keeps some of them).
 pub fn ride(
-    sys: &System,
-    lin: &LinearModel,
-    axles: &[Axle],
-    spec: &RoadSpec,
-    speed: f64,
-    opts: &TimeOptions,
-) -> Result<TimeRide, RideError> {
-    ride_observed(sys, lin, axles, spec, speed, opts, &mut |_| {})
-}
-
-/// [`ride`], handing every sample of the run (fade-in and settling included) to `observe` (a
-/// recording keeps some of them).
-pub fn ride_observed(
     sys: &System,
     lin: &LinearModel,
     axles: &[Axle],

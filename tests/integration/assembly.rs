@@ -32,6 +32,20 @@ fn assembly(dir: &Path, vehicle: &str, mount: &str, extra: &str) -> std::path::P
     write(dir, "assembly.yaml", &text)
 }
 
+/// The system of [`assembly`]'s file, written in a temporary folder.
+fn mounted(vehicle: &str, mount: &str, extra: &str) -> System {
+    let dir = tempfile::tempdir().unwrap();
+    System::new(Model::load(assembly(dir.path(), vehicle, mount, extra)).unwrap()).unwrap()
+}
+
+/// SEAT of the spectral ride on class C at 20 m/s.
+fn class_c_seat(sys: &System) -> seatdyn::ride::Seat {
+    let road = RoadSpec::parse("iso8608:C").unwrap();
+    let method = RideMethod::Spectral { points: 2001 };
+    let r = evaluate(&Vehicle::new(sys).unwrap(), &road, 20.0, method, None).unwrap();
+    r.seat.unwrap()
+}
+
 /// Static force (z, N) of every support on the body at equilibrium.
 fn static_z(sys: &System) -> Vec<f64> {
     sys.static_evaluation(&sys.equilibrium)
@@ -149,26 +163,9 @@ fn the_occupant_rests_on_the_seat_as_it_does_on_the_laboratory_platform() {
 fn seat_of_a_rigid_seat_on_a_platform_moving_in_z_is_one() {
     // The quarter car's body moves in z only: the seat pan and the floor, both fixed on it, have the
     // same vertical acceleration, so SEAT = 1 whatever the road (the closed-form limit).
-    let dir = tempfile::tempdir().unwrap();
-    let path = assembly(
-        dir.path(),
-        QUARTER,
-        "  link: body\n  point: [0, 0, 0.2]",
-        "",
-    );
-    let sys = System::new(Model::load(&path).unwrap()).unwrap();
+    let sys = mounted(QUARTER, "  link: body\n  point: [0, 0, 0.2]", "");
     let vehicle = Vehicle::new(&sys).unwrap();
-    let road = RoadSpec::parse("iso8608:C").unwrap();
-    let spectral = evaluate(
-        &vehicle,
-        &road,
-        20.0,
-        RideMethod::Spectral { points: 2001 },
-        None,
-    )
-    .unwrap()
-    .seat
-    .unwrap();
+    let spectral = class_c_seat(&sys);
     assert!((spectral.seat - 1.0).abs() < 1e-6, "{spectral:?}");
     let bump = RoadSpec::parse("bump:height=0.03,length=0.5").unwrap();
     let time = RideMethod::Time {
@@ -182,16 +179,7 @@ fn seat_of_a_rigid_seat_on_a_platform_moving_in_z_is_one() {
         .unwrap();
     assert!((timed.seat - 1.0).abs() < 1e-6, "{timed:?}");
     // On the pitching half car the floor, 0.45 m ahead of the seat pan, moves more: SEAT is not 1.
-    let half = system(ASSEMBLY);
-    let r = evaluate(
-        &Vehicle::new(&half).unwrap(),
-        &road,
-        20.0,
-        RideMethod::Spectral { points: 2001 },
-        None,
-    )
-    .unwrap();
-    let s = r.seat.unwrap();
+    let s = class_c_seat(&system(ASSEMBLY));
     assert!((s.seat - s.seat_pan_a_w / s.floor_a_w).abs() < 1e-12 && s.seat < 1.0);
 }
 
@@ -199,14 +187,11 @@ fn seat_of_a_rigid_seat_on_a_platform_moving_in_z_is_one() {
 fn a_seat_suspension_carries_the_occupant_and_the_seat() {
     // Every occupant support on the suspended seat: the slide's spring carries the occupant's and the
     // seat's weight, and the tyres the whole.
-    let dir = tempfile::tempdir().unwrap();
-    let path = assembly(
-        dir.path(),
+    let sys = mounted(
         HALF,
         "  link: body\n  point: [0.2, 0, 0]",
         "seat_suspension: { mass: 15, spring: { stiffness: 1.5e4, damping: 800 } }\n",
     );
-    let sys = System::new(Model::load(&path).unwrap()).unwrap();
     let m = &sys.model;
     let slide = m.dofs.iter().position(|d| d.name == "seat").unwrap();
     let s = m.joint_springs.iter().position(|s| s.dof == slide).unwrap();
@@ -221,20 +206,32 @@ fn a_seat_suspension_carries_the_occupant_and_the_seat() {
     assert!((total - m.total_mass() * m.gravity).abs() < 1e-6 * total);
 }
 
+/// `seatdyn ride ASSEMBLY args…`.
+fn ride_cli(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_seatdyn"))
+        .args(["ride", repo(ASSEMBLY).to_str().unwrap()])
+        .args(args)
+        .output()
+        .unwrap()
+}
+
 #[test]
 fn ride_record_writes_a_recording_rerun_reads() {
     let dir = tempfile::tempdir().unwrap();
     let rrd = dir.path().join("run.rrd");
     let json = dir.path().join("ride.json");
-    let out = Command::new(env!("CARGO_BIN_EXE_seatdyn"))
-        .args(["ride", repo(ASSEMBLY).to_str().unwrap()])
-        .args(["--road", "bump:height=0.03,length=0.5", "--speed", "10"])
-        .args(["--duration", "2", "--record"])
-        .arg(&rrd)
-        .arg("--json")
-        .arg(&json)
-        .output()
-        .unwrap();
+    let out = ride_cli(&[
+        "--road",
+        "bump:height=0.03,length=0.5",
+        "--speed",
+        "10",
+        "--duration",
+        "2",
+        "--record",
+        rrd.to_str().unwrap(),
+        "--json",
+        json.to_str().unwrap(),
+    ]);
     assert!(
         out.status.success(),
         "{}",
@@ -258,12 +255,14 @@ fn ride_record_writes_a_recording_rerun_reads() {
         serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     assert!(v["seat"]["seat"].as_f64().unwrap() > 0.0);
     // Only one ride has a recording.
-    let sweep = Command::new(env!("CARGO_BIN_EXE_seatdyn"))
-        .args(["ride", repo(ASSEMBLY).to_str().unwrap()])
-        .args(["--road", "A,B", "--speed", "10", "--record"])
-        .arg(&rrd)
-        .output()
-        .unwrap();
+    let sweep = ride_cli(&[
+        "--road",
+        "A,B",
+        "--speed",
+        "10",
+        "--record",
+        rrd.to_str().unwrap(),
+    ]);
     assert!(!sweep.status.success());
 }
 
