@@ -235,18 +235,29 @@ impl System {
                 .collect(),
         ));
         let ks = g.transpose() * &k * &g;
-        let delta = self.solve_supported(&ks, &(-&r))?;
+        let adjusted = self.adjusted_coordinates();
+        let (held, rhs) = hold(&ks, &(-&r), &adjusted);
+        let delta = self.solve_supported(&held, &rhs)?;
         let e = &g * &delta;
+        // What an adjusted spring's coordinate still needs once the others carry their shares.
+        let reaction = -&r - &ks * &delta;
         // Each spring carries k₀·∇δ·Δ (k₀ its stiffness at zero deflection); a nonlinear law reaches that
         // force at another deflection, found by inverting it.
         let model = &self.model;
         let mut joint_rest = self.joint_rest.clone();
         let mut couplings = self.couplings.clone();
         for (t, share) in terms.iter().zip(e.iter()) {
-            if t.spring.stiffness == 0.0 || !preloaded(t) {
+            let held = match t.slot {
+                SpringSlot::Joint(s) => adjusted.iter().find(|(a, _)| *a == s).map(|&(_, j)| j),
+                _ => None,
+            };
+            if held.is_none() && (t.spring.stiffness == 0.0 || !preloaded(t)) {
                 continue;
             }
-            let force = t.spring.stiffness * share;
+            let force = match held {
+                Some(j) => reaction[j],
+                None => t.spring.stiffness * share,
+            };
             let d = spring_law::deflection_for(model, &t.spring, force).ok_or_else(|| {
                 MechanicsError::PreloadBeyondLaw {
                     spring: t.name.clone(),
@@ -267,6 +278,15 @@ impl System {
         self.couplings = couplings;
         self.equilibrium = q0;
         Ok(())
+    }
+
+    /// The adjusted joint springs (their index, their coordinate), held in the share problem by [`hold`].
+    fn adjusted_coordinates(&self) -> Vec<(usize, usize)> {
+        self.model
+            .adjusted_springs
+            .iter()
+            .map(|&s| (s, self.model.joint_springs[s].dof))
+            .collect()
     }
 
     /// `preload: free`: Newton iterations from the posture with the exact tangent, halving the step while
@@ -342,4 +362,22 @@ impl System {
         svd.solve(b, tol)
             .map_err(|_| MechanicsError::Unsupported { dofs: vec![] })
     }
+}
+
+/// The share problem `ks` Δ = `rhs` with the coordinates of `adjusted` held (their row and column
+/// replaced by a diagonal entry, their right-hand side 0), so it solves Δ = 0 there and the others as if
+/// those springs were rigid.
+fn hold(
+    ks: &DMatrix<f64>,
+    rhs: &DVector<f64>,
+    adjusted: &[(usize, usize)],
+) -> (DMatrix<f64>, DVector<f64>) {
+    let (mut k, mut b) = (ks.clone(), rhs.clone());
+    for &(_, j) in adjusted {
+        k.row_mut(j).fill(0.0);
+        k.column_mut(j).fill(0.0);
+        k[(j, j)] = ks[(j, j)].abs().max(1.0);
+        b[j] = 0.0;
+    }
+    (k, b)
 }

@@ -520,6 +520,7 @@ impl<'a> Merge<'a> {
             .collect();
         let mut links = v.links.clone();
         let mut tables = v.tables.clone();
+        let mut adjusted = v.adjusted_springs.clone();
         if let (Some(s), Some(j)) = (&self.file.seat_suspension, self.order.slide) {
             bodies.push(self.seat_body(s, j)?);
             dofs[j] = Some(Dof {
@@ -531,6 +532,7 @@ impl<'a> Merge<'a> {
             });
             let spring = self.slide_spring(&s.spring)?;
             joint_springs.push(JointSpring { dof: j, spring });
+            adjusted.push(joint_springs.len() - 1);
             links.push((
                 s.name.clone(),
                 BodyPoint {
@@ -546,6 +548,8 @@ impl<'a> Merge<'a> {
             bodies.push(body);
         }
         self.place_occupant_root(&os, &mut posture, &mut bodies);
+        let first = joint_springs.len();
+        adjusted.extend(o.adjusted_springs.iter().map(|s| s + first));
         joint_springs.extend(o.joint_springs.iter().map(|s| JointSpring {
             dof: os.dofs[s.dof],
             spring: os.spring(s.spring),
@@ -600,6 +604,7 @@ impl<'a> Merge<'a> {
             preload: v.preload,
             tables,
             links,
+            adjusted_springs: adjusted,
         })
     }
 

@@ -283,6 +283,7 @@ pub(super) fn build(
             PreloadSpec::Free => Preload::Free,
         },
         links,
+        adjusted_springs: Vec::new(),
         tables: posture.tables.take(),
     })
 }

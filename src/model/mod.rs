@@ -360,6 +360,11 @@ pub struct Model {
     pub tables: Vec<ForceTable>,
     /// Every URDF link name and where its frame is: (body, pose of the link frame in the body frame).
     pub links: Vec<(String, BodyPoint, f64)>,
+    /// Joint springs (indices into `joint_springs`) whose preload statics sets instead of their stiffness:
+    /// a suspension seat adjusted to its occupant's weight. Under `preload: hold` each holds its
+    /// coordinate while the other springs' shares are solved, then carries the load that reaches it, so
+    /// the bodies on it share their weight as on a rigid seat.
+    pub adjusted_springs: Vec<usize>,
 }
 
 impl Model {

@@ -126,6 +126,26 @@ fn the_tyres_carry_the_total_weight_split_by_the_lever_rule() {
 #[test]
 fn the_occupant_rests_on_the_seat_as_it_does_on_the_laboratory_platform() {
     let (a, o) = (system(ASSEMBLY), system(OCCUPANT));
+    let ea = contacts_as_standalone(&a, &o);
+    // The standalone seat pan's load is what the seat pan's couplings carry in the car.
+    let eo = o.static_evaluation(&o.equilibrium);
+    let offset = a.model.couplings.len() - o.model.couplings.len();
+    let scale = o.model.total_mass() * o.model.gravity;
+    let pan = o.model.find_support("seat_pan").unwrap();
+    let on_pan: f64 = o
+        .model
+        .couplings
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| matches!(c.b, seatdyn::model::CouplingEnd::Support { support, .. } if support == pan))
+        .map(|(i, _)| -ea.couplings[offset + i].normal_force)
+        .sum();
+    assert!((on_pan - eo.support_forces[pan].y).abs() < 1e-9 * scale);
+}
+
+/// Asserts that every occupant coupling of the assembly `a` carries the static forces it carries in the
+/// standalone posture `o`; returns the assembly's static evaluation.
+fn contacts_as_standalone(a: &System, o: &System) -> seatdyn::mechanics::forces::Evaluation<f64> {
     let (ea, eo) = (
         a.static_evaluation(&a.equilibrium),
         o.static_evaluation(&o.equilibrium),
@@ -146,17 +166,7 @@ fn the_occupant_rests_on_the_seat_as_it_does_on_the_laboratory_platform() {
             y.shear_force
         );
     }
-    // The standalone seat pan's load is what the seat pan's couplings carry in the car.
-    let pan = o.model.find_support("seat_pan").unwrap();
-    let on_pan: f64 = o
-        .model
-        .couplings
-        .iter()
-        .enumerate()
-        .filter(|(_, c)| matches!(c.b, seatdyn::model::CouplingEnd::Support { support, .. } if support == pan))
-        .map(|(i, _)| -ea.couplings[offset + i].normal_force)
-        .sum();
-    assert!((on_pan - eo.support_forces[pan].y).abs() < 1e-9 * scale);
+    ea
 }
 
 #[test]
@@ -315,4 +325,46 @@ fn bad_assemblies_are_refused_naming_the_file_and_line() {
     );
     let e = Model::load(write(dir.path(), "twice.yaml", &text)).unwrap_err();
     assert!(e.to_string().contains("in both"), "{e}");
+}
+
+#[test]
+fn a_suspended_seat_is_in_equilibrium_between_its_spring_and_the_occupant() {
+    // The shipped suspended seat (floor on the body): the slide's spring carries the seat's weight and
+    // the vertical forces of the couplings on the seat (seat pan and backrest), and the feet the rest of
+    // the occupant's weight, shared as on the platform (the seat is adjusted to its occupant).
+    let sys = system("postures/vehicles/half-car-suspended-seat-normal-backrest-20.yaml");
+    let m = &sys.model;
+    let seat = m.bodies.iter().position(|b| b.name == "seat").unwrap();
+    let slide = m.dofs.iter().position(|d| d.name == "seat").unwrap();
+    let s = m.joint_springs.iter().position(|s| s.dof == slide).unwrap();
+    let spring =
+        -m.joint_springs[s].spring.stiffness * (sys.equilibrium[slide] - sys.joint_rest[s]);
+    let eval = sys.static_evaluation(&sys.equilibrium);
+    // A coupling's force on its b end is +(f_n n + f_t t), n and t b's axes (here on a level seat).
+    let vertical = |c: usize| {
+        let pitch = m.couplings[c].b_pitch;
+        let (f_n, f_t) = (
+            eval.couplings[c].normal_force,
+            eval.couplings[c].shear_force,
+        );
+        f_n * pitch.cos() - f_t * pitch.sin()
+    };
+    let on = |body: usize| -> f64 {
+        (0..m.couplings.len())
+            .filter(|&c| matches!(m.couplings[c].b, seatdyn::model::CouplingEnd::Body { body: b, .. } if b == body))
+            .map(vertical)
+            .sum()
+    };
+    let g = m.gravity;
+    let weight = 15.0 * g;
+    assert!(
+        (spring - weight + on(seat)).abs() < 1e-6 * spring,
+        "spring {spring} N, seat {weight} N, couplings {} N",
+        on(seat)
+    );
+    let occupant = model(OCCUPANT).total_mass() * g;
+    let feet = m.couplings.iter().position(|c| c.name == "feet").unwrap();
+    assert!((-on(seat) - vertical(feet) - occupant).abs() < 1e-6 * occupant);
+    // The suspension is adjusted to the occupant: it sits on it as on the laboratory platform.
+    contacts_as_standalone(&sys, &system(OCCUPANT));
 }
