@@ -14,7 +14,7 @@ use std::path::Path;
 use indexmap::IndexMap;
 use serde::Deserialize;
 
-use super::build::{fallback_line, yaml_error};
+use super::build::{key_error, yaml_error};
 use super::error::{name_list, LoadError};
 use super::posture::{SpringSpec, SCHEMA_VERSION};
 use super::yaml_index::YamlIndex;
@@ -119,11 +119,7 @@ struct Source<'a> {
 
 impl Source<'_> {
     fn err(&self, key: &str, msg: impl Into<String>) -> LoadError {
-        let (line, column) = match self.index.find(key) {
-            Some((l, c)) => (l, Some(c)),
-            None => (fallback_line(self.text, key), None),
-        };
-        LoadError::at(self.path, Some(line), column, msg)
+        key_error(self.path, self.text, &self.index, key, msg)
     }
 
     fn finite(&self, key: &str, v: f64, max: f64) -> Result<f64, LoadError> {
@@ -539,6 +535,7 @@ impl<'a> Merge<'a> {
             .collect();
         let mut links = v.links.clone();
         let mut tables = v.tables.clone();
+        let mut adjusted = v.adjusted_springs.clone();
         if let (Some(s), Some(j)) = (&self.file.seat_suspension, self.order.slide) {
             bodies.push(self.seat_body(s, j)?);
             dofs[j] = Some(Dof {
@@ -550,6 +547,7 @@ impl<'a> Merge<'a> {
             });
             let spring = self.slide_spring(&s.spring)?;
             joint_springs.push(JointSpring { dof: j, spring });
+            adjusted.push(joint_springs.len() - 1);
             links.push((
                 s.name.clone(),
                 BodyPoint {
@@ -565,6 +563,8 @@ impl<'a> Merge<'a> {
             bodies.push(body);
         }
         self.place_occupant_root(&os, &mut posture, &mut bodies);
+        let first = joint_springs.len();
+        adjusted.extend(o.adjusted_springs.iter().map(|s| s + first));
         joint_springs.extend(o.joint_springs.iter().map(|s| JointSpring {
             dof: os.dofs[s.dof],
             spring: os.spring(s.spring),
@@ -620,6 +620,7 @@ impl<'a> Merge<'a> {
             preload: v.preload,
             tables,
             links,
+            adjusted_springs: adjusted,
         })
     }
 

@@ -382,6 +382,11 @@ pub struct Model {
     pub links: Vec<(String, BodyPoint, f64)>,
     /// Actuators and their controllers ([`crate::control`]).
     pub actuators: Vec<crate::control::Actuator>,
+    /// Joint springs (indices into `joint_springs`) whose preload statics sets instead of their stiffness:
+    /// a suspension seat adjusted to its occupant's weight. Under `preload: hold` each holds its
+    /// coordinate while the other springs' shares are solved, then carries the load that reaches it, so
+    /// the bodies on it share their weight as on a rigid seat.
+    pub adjusted_springs: Vec<usize>,
 }
 
 impl Model {

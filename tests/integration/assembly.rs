@@ -32,6 +32,20 @@ fn assembly(dir: &Path, vehicle: &str, mount: &str, extra: &str) -> std::path::P
     write(dir, "assembly.yaml", &text)
 }
 
+/// The system of [`assembly`]'s file, written in a temporary folder.
+fn mounted(vehicle: &str, mount: &str, extra: &str) -> System {
+    let dir = tempfile::tempdir().unwrap();
+    System::new(Model::load(assembly(dir.path(), vehicle, mount, extra)).unwrap()).unwrap()
+}
+
+/// SEAT of the spectral ride on class C at 20 m/s.
+fn class_c_seat(sys: &System) -> seatdyn::ride::Seat {
+    let road = RoadSpec::parse("iso8608:C").unwrap();
+    let method = RideMethod::Spectral { points: 2001 };
+    let r = evaluate(&Vehicle::new(sys).unwrap(), &road, 20.0, method, None).unwrap();
+    r.seat.unwrap()
+}
+
 /// Static force (z, N) of every support on the body at equilibrium.
 fn static_z(sys: &System) -> Vec<f64> {
     sys.static_evaluation(&sys.equilibrium)
@@ -112,6 +126,26 @@ fn the_tyres_carry_the_total_weight_split_by_the_lever_rule() {
 #[test]
 fn the_occupant_rests_on_the_seat_as_it_does_on_the_laboratory_platform() {
     let (a, o) = (system(ASSEMBLY), system(OCCUPANT));
+    let ea = contacts_as_standalone(&a, &o);
+    // The standalone seat pan's load is what the seat pan's couplings carry in the car.
+    let eo = o.static_evaluation(&o.equilibrium);
+    let offset = a.model.couplings.len() - o.model.couplings.len();
+    let scale = o.model.total_mass() * o.model.gravity;
+    let pan = o.model.find_support("seat_pan").unwrap();
+    let on_pan: f64 = o
+        .model
+        .couplings
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| matches!(c.b, seatdyn::model::CouplingEnd::Support { support, .. } if support == pan))
+        .map(|(i, _)| -ea.couplings[offset + i].normal_force)
+        .sum();
+    assert!((on_pan - eo.support_forces[pan].y).abs() < 1e-9 * scale);
+}
+
+/// Asserts that every occupant coupling of the assembly `a` carries the static forces it carries in the
+/// standalone posture `o`; returns the assembly's static evaluation.
+fn contacts_as_standalone(a: &System, o: &System) -> seatdyn::mechanics::forces::Evaluation<f64> {
     let (ea, eo) = (
         a.static_evaluation(&a.equilibrium),
         o.static_evaluation(&o.equilibrium),
@@ -132,43 +166,16 @@ fn the_occupant_rests_on_the_seat_as_it_does_on_the_laboratory_platform() {
             y.shear_force
         );
     }
-    // The standalone seat pan's load is what the seat pan's couplings carry in the car.
-    let pan = o.model.find_support("seat_pan").unwrap();
-    let on_pan: f64 = o
-        .model
-        .couplings
-        .iter()
-        .enumerate()
-        .filter(|(_, c)| matches!(c.b, seatdyn::model::CouplingEnd::Support { support, .. } if support == pan))
-        .map(|(i, _)| -ea.couplings[offset + i].normal_force)
-        .sum();
-    assert!((on_pan - eo.support_forces[pan].y).abs() < 1e-9 * scale);
+    ea
 }
 
 #[test]
 fn seat_of_a_rigid_seat_on_a_platform_moving_in_z_is_one() {
     // The quarter car's body moves in z only: the seat pan and the floor, both fixed on it, have the
     // same vertical acceleration, so SEAT = 1 whatever the road (the closed-form limit).
-    let dir = tempfile::tempdir().unwrap();
-    let path = assembly(
-        dir.path(),
-        QUARTER,
-        "  link: body\n  point: [0, 0, 0.2]",
-        "",
-    );
-    let sys = System::new(Model::load(&path).unwrap()).unwrap();
+    let sys = mounted(QUARTER, "  link: body\n  point: [0, 0, 0.2]", "");
     let vehicle = Vehicle::new(&sys).unwrap();
-    let road = RoadSpec::parse("iso8608:C").unwrap();
-    let spectral = evaluate(
-        &vehicle,
-        &road,
-        20.0,
-        RideMethod::Spectral { points: 2001 },
-        None,
-    )
-    .unwrap()
-    .seat
-    .unwrap();
+    let spectral = class_c_seat(&sys);
     assert!((spectral.seat - 1.0).abs() < 1e-6, "{spectral:?}");
     let bump = RoadSpec::parse("bump:height=0.03,length=0.5").unwrap();
     let time = RideMethod::Time {
@@ -182,16 +189,7 @@ fn seat_of_a_rigid_seat_on_a_platform_moving_in_z_is_one() {
         .unwrap();
     assert!((timed.seat - 1.0).abs() < 1e-6, "{timed:?}");
     // On the pitching half car the floor, 0.45 m ahead of the seat pan, moves more: SEAT is not 1.
-    let half = system(ASSEMBLY);
-    let r = evaluate(
-        &Vehicle::new(&half).unwrap(),
-        &road,
-        20.0,
-        RideMethod::Spectral { points: 2001 },
-        None,
-    )
-    .unwrap();
-    let s = r.seat.unwrap();
+    let s = class_c_seat(&system(ASSEMBLY));
     assert!((s.seat - s.seat_pan_a_w / s.floor_a_w).abs() < 1e-12 && s.seat < 1.0);
 }
 
@@ -199,14 +197,11 @@ fn seat_of_a_rigid_seat_on_a_platform_moving_in_z_is_one() {
 fn a_seat_suspension_carries_the_occupant_and_the_seat() {
     // Every occupant support on the suspended seat: the slide's spring carries the occupant's and the
     // seat's weight, and the tyres the whole.
-    let dir = tempfile::tempdir().unwrap();
-    let path = assembly(
-        dir.path(),
+    let sys = mounted(
         HALF,
         "  link: body\n  point: [0.2, 0, 0]",
         "seat_suspension: { mass: 15, spring: { stiffness: 1.5e4, damping: 800 } }\n",
     );
-    let sys = System::new(Model::load(&path).unwrap()).unwrap();
     let m = &sys.model;
     let slide = m.dofs.iter().position(|d| d.name == "seat").unwrap();
     let s = m.joint_springs.iter().position(|s| s.dof == slide).unwrap();
@@ -221,20 +216,32 @@ fn a_seat_suspension_carries_the_occupant_and_the_seat() {
     assert!((total - m.total_mass() * m.gravity).abs() < 1e-6 * total);
 }
 
+/// `seatdyn ride ASSEMBLY args…`.
+fn ride_cli(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_seatdyn"))
+        .args(["ride", repo(ASSEMBLY).to_str().unwrap()])
+        .args(args)
+        .output()
+        .unwrap()
+}
+
 #[test]
 fn ride_record_writes_a_recording_rerun_reads() {
     let dir = tempfile::tempdir().unwrap();
     let rrd = dir.path().join("run.rrd");
     let json = dir.path().join("ride.json");
-    let out = Command::new(env!("CARGO_BIN_EXE_seatdyn"))
-        .args(["ride", repo(ASSEMBLY).to_str().unwrap()])
-        .args(["--road", "bump:height=0.03,length=0.5", "--speed", "10"])
-        .args(["--duration", "2", "--record"])
-        .arg(&rrd)
-        .arg("--json")
-        .arg(&json)
-        .output()
-        .unwrap();
+    let out = ride_cli(&[
+        "--road",
+        "bump:height=0.03,length=0.5",
+        "--speed",
+        "10",
+        "--duration",
+        "2",
+        "--record",
+        rrd.to_str().unwrap(),
+        "--json",
+        json.to_str().unwrap(),
+    ]);
     assert!(
         out.status.success(),
         "{}",
@@ -258,12 +265,14 @@ fn ride_record_writes_a_recording_rerun_reads() {
         serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     assert!(v["seat"]["seat"].as_f64().unwrap() > 0.0);
     // Only one ride has a recording.
-    let sweep = Command::new(env!("CARGO_BIN_EXE_seatdyn"))
-        .args(["ride", repo(ASSEMBLY).to_str().unwrap()])
-        .args(["--road", "A,B", "--speed", "10", "--record"])
-        .arg(&rrd)
-        .output()
-        .unwrap();
+    let sweep = ride_cli(&[
+        "--road",
+        "A,B",
+        "--speed",
+        "10",
+        "--record",
+        rrd.to_str().unwrap(),
+    ]);
     assert!(!sweep.status.success());
 }
 
@@ -316,4 +325,46 @@ fn bad_assemblies_are_refused_naming_the_file_and_line() {
     );
     let e = Model::load(write(dir.path(), "twice.yaml", &text)).unwrap_err();
     assert!(e.to_string().contains("in both"), "{e}");
+}
+
+#[test]
+fn a_suspended_seat_is_in_equilibrium_between_its_spring_and_the_occupant() {
+    // The shipped suspended seat (floor on the body): the slide's spring carries the seat's weight and
+    // the vertical forces of the couplings on the seat (seat pan and backrest), and the feet the rest of
+    // the occupant's weight, shared as on the platform (the seat is adjusted to its occupant).
+    let sys = system("postures/vehicles/half-car-suspended-seat-normal-backrest-20.yaml");
+    let m = &sys.model;
+    let seat = m.bodies.iter().position(|b| b.name == "seat").unwrap();
+    let slide = m.dofs.iter().position(|d| d.name == "seat").unwrap();
+    let s = m.joint_springs.iter().position(|s| s.dof == slide).unwrap();
+    let spring =
+        -m.joint_springs[s].spring.stiffness * (sys.equilibrium[slide] - sys.joint_rest[s]);
+    let eval = sys.static_evaluation(&sys.equilibrium);
+    // A coupling's force on its b end is +(f_n n + f_t t), n and t b's axes (here on a level seat).
+    let vertical = |c: usize| {
+        let pitch = m.couplings[c].b_pitch;
+        let (f_n, f_t) = (
+            eval.couplings[c].normal_force,
+            eval.couplings[c].shear_force,
+        );
+        f_n * pitch.cos() - f_t * pitch.sin()
+    };
+    let on = |body: usize| -> f64 {
+        (0..m.couplings.len())
+            .filter(|&c| matches!(m.couplings[c].b, seatdyn::model::CouplingEnd::Body { body: b, .. } if b == body))
+            .map(vertical)
+            .sum()
+    };
+    let g = m.gravity;
+    let weight = 15.0 * g;
+    assert!(
+        (spring - weight + on(seat)).abs() < 1e-6 * spring,
+        "spring {spring} N, seat {weight} N, couplings {} N",
+        on(seat)
+    );
+    let occupant = model(OCCUPANT).total_mass() * g;
+    let feet = m.couplings.iter().position(|c| c.name == "feet").unwrap();
+    assert!((-on(seat) - vertical(feet) - occupant).abs() < 1e-6 * occupant);
+    // The suspension is adjusted to the occupant: it sits on it as on the laboratory platform.
+    contacts_as_standalone(&sys, &system(OCCUPANT));
 }
