@@ -203,16 +203,24 @@ def urdf(body_path, name, pregnant=False):
 FIT = ("FITTED by `seatdyn fit` against am_normalised_1dof (Fairley & Griffin 1989: 1-DoF f0 5 Hz, zeta 0.475) "
        "and stht_peak_hz=5 (Boileau & Rakheja 1998) on normal-no-backrest, all other values as below "
        "(command in models/README.md)")
+def fitted_values(path):
+    """The joint fit's result, `seatdyn fit --spec models/fits/occupant-joint.yaml`'s fit-parameters.csv copied to
+    models/fits/occupant-joint.fitted.csv: {paths (;-joined when tied): fitted value}."""
+    with open(os.path.join(ROOT, path)) as f:
+        return {r["paths"]: float(r["fitted"]) for r in csv.DictReader(f)}
+
+
+F = fitted_values("models/fits/occupant-joint.fitted.csv")
 JOINT_FIT = ("FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources "
-             "in that file; command and results in models/README.md)")
+             "in that file; the values in models/fits/occupant-joint.fitted.csv; models/README.md)")
 JOINTS = {
-    "lumbar_axial": (4.1492525080164766e5, 1.2e3, "stiffness " + JOINT_FIT + "; damping ASSUMED"),
-    "lumbar":       (4.261868530333987e2, 40.0, "stiffness " + JOINT_FIT + " (tied to thoracic; above the trunk's gravity stiffness m g l ~ 100 N m/rad); damping ASSUMED"),
-    "thoracic":     (4.261868530333987e2, 40.0, "stiffness " + JOINT_FIT + " (tied to lumbar); damping ASSUMED"),
+    "lumbar_axial": (F["joints.lumbar_axial.stiffness"], 1.2e3, "stiffness " + JOINT_FIT + "; damping ASSUMED"),
+    "lumbar":       (F["joints.lumbar.stiffness;joints.thoracic.stiffness"], 40.0, "stiffness " + JOINT_FIT + " (tied to thoracic; above the trunk's gravity stiffness m g l ~ 100 N m/rad); damping ASSUMED"),
+    "thoracic":     (F["joints.lumbar.stiffness;joints.thoracic.stiffness"], 40.0, "stiffness " + JOINT_FIT + " (tied to lumbar); damping ASSUMED"),
     "visc_x":       (5.0e3, 1.0e2, "ASSUMED (fore-aft suspension of the viscera, about 5 Hz)"),
-    "visc_z":       (1.3053090534035287e4, 1.2891081115428966e2, JOINT_FIT),
-    "neck":         (3.0599208904199827e2, 8.0, "stiffness " + JOINT_FIT + " (tied to head); damping ASSUMED"),
-    "head":         (3.0599208904199827e2, 8.0, "stiffness " + JOINT_FIT + " (tied to neck); damping ASSUMED"),
+    "visc_z":       (F["joints.visc_z.stiffness"], F["joints.visc_z.damping"], JOINT_FIT),
+    "neck":         (F["joints.neck.stiffness;joints.head.stiffness"], 8.0, "stiffness " + JOINT_FIT + " (tied to head); damping ASSUMED"),
+    "head":         (F["joints.neck.stiffness;joints.head.stiffness"], 8.0, "stiffness " + JOINT_FIT + " (tied to neck); damping ASSUMED"),
     "hip":          (5.0e2, 20.0, "ASSUMED (passive hip; the thighs also rest on the seat)"),
     "knee":         (5.0e2, 20.0, "ASSUMED (passive knee; the feet also rest on the floor)"),
     "shoulder":     (5.0e1, 2.0, "ASSUMED (relaxed shoulder; the hands rest in the lap or on the wheel)"),
@@ -222,21 +230,21 @@ JOINTS = {
 }
 # Contacts: normal, shear (stiffness, damping) and provenance.
 CONTACTS = {
-    "ischial": ((1.2836611713068462e5, 2.238084836763197e3), (2.0e4, 400.0),
+    "ischial": ((F["couplings.ischial.normal.stiffness"], F["couplings.ischial.normal.damping"]), (2.0e4, 400.0),
                 "normal k1, c1: " + JOINT_FIT + " (first start: Wei & Griffin (1998) J Sound Vib 212:855, "
                 "42.9 kN/m, 721 N s/m); shear ASSUMED"),
-    "thigh": ((4.0196819742586464e4, 2.9513230175221715e3), (1.0e4, 200.0), "normal k1, c1: " + JOINT_FIT + "; shear ASSUMED"),
+    "thigh": ((F["couplings.thigh.normal.stiffness"], F["couplings.thigh.normal.damping"]), (1.0e4, 200.0), "normal k1, c1: " + JOINT_FIT + "; shear ASSUMED"),
     "feet": ((1.0e5, 1.0e3), (5.0e4, 5.0e2), "ASSUMED (upper end of the soft-tissue range)"),
-    "lumbar_back": ((3.723082181890784e3, 4.0e2), (5.0e3, 1.0e2),
+    "lumbar_back": ((F["couplings.lumbar_back.normal.stiffness;couplings.thoracic_back.normal.stiffness"], 4.0e2), (5.0e3, 1.0e2),
                     "normal stiffness " + JOINT_FIT + " (tied to thoracic_back); damping and shear ASSUMED"),
-    "thoracic_back": ((3.723082181890784e3, 4.0e2), (5.0e3, 1.0e2), "as lumbar_back (tied)"),
+    "thoracic_back": ((F["couplings.lumbar_back.normal.stiffness;couplings.thoracic_back.normal.stiffness"], 4.0e2), (5.0e3, 1.0e2), "as lumbar_back (tied)"),
     "hands_lap": ((5.0e3, 5.0e1), (2.0e3, 2.0e1), "ASSUMED (hands resting on the thighs)"),
     "hands_wheel": ((2.0e4, 2.0e2), (2.0e4, 2.0e2), "ASSUMED (a light grip on the wheel rim)"),
 }
 
 SOFT_KS = float(os.environ.get("SEATDYN_SOFT_KS", "4.5e4"))   # set by the softening search (models/README.md)
 SOFT_F = float(os.environ.get("SEATDYN_SOFT_F", "80"))
-BACK_SLIP = 2.000046800981434e1
+BACK_SLIP = F["couplings.lumbar_back.shear.series.damping;couplings.thoracic_back.shear.series.damping"]
 # The contacts' laws beyond a linear spring-damper (posture YAML `series`, `pitch`): each names what it models.
 #  * ischial, thigh: buttock and thigh tissue as a standard-linear-solid chain, the element itself (k1, c1) in
 #    series with a spring ks parallel to a slip damper (c_s, slip force F: f = F tanh(c_s v / F)). At small
@@ -254,9 +262,9 @@ SLS_NOTE = ("normal: standard-linear-solid chain with a slip damper in `series` 
             "series damping (the slip damper's small-amplitude slope) " + "FITTED jointly (models/fits/occupant-joint.yaml); "
             "series stiffness and slip_force FITTED by the softening search against Fairley & Griffin (1989) "
             "(models/README.md)")
-SLIP = (SOFT_KS, 9.505416970161046e3, SOFT_F)
+SLIP = (SOFT_KS, F["couplings.ischial.normal.series.damping;couplings.thigh.normal.series.damping"], SOFT_F)
 CONTACT_LAWS = {
-    "ischial": dict(normal_series=SLIP, pitch=(1.6922190035248757e3, 3.766548521986156e1),
+    "ischial": dict(normal_series=SLIP, pitch=(F["couplings.ischial.pitch.stiffness"], F["couplings.ischial.pitch.damping"]),
                     notes=[SLS_NOTE, "pitch: buttock pressure distribution (Winkler patch k L^2/12), " + JOINT_FIT]),
     "thigh": dict(normal_series=SLIP, notes=[SLS_NOTE]),
     "lumbar_back": dict(shear_series=(0.0, BACK_SLIP, None),

@@ -107,7 +107,6 @@ fn sensor_rows(sys: &System, q: &[f64]) -> DMatrix<f64> {
 }
 
 impl LinearModel {
-
     /// Number of coordinates.
     pub fn ndof(&self) -> usize {
         self.m.nrows()

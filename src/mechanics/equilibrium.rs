@@ -40,7 +40,7 @@ impl System {
             .collect();
         sys.resolve_couplings();
         match sys.model.preload {
-            Preload::Hold => sys.place_preloads()?,
+            Preload::Hold => sys.hold_posture()?,
             Preload::Free => sys.equilibrium = sys.settle()?,
         }
         Ok(sys)
@@ -208,6 +208,22 @@ impl System {
     /// that elastic problem with the springs' own stiffness at the posture geometry, K_s Δ = −r(q₀), gives
     /// the share each spring carries (k·∂δ/∂q·Δ). The rest positions are then moved so the springs carry
     /// exactly that in the posture, which makes the posture the equilibrium (to round-off).
+    /// `preload: hold`: places the preloads, then refines them on what is left of the residual (an
+    /// ill-conditioned share problem, e.g. a soft spring in series with a stiff one, leaves ~1e-6 of the
+    /// weight after one solve; each refinement solves the same linear problem for the remainder).
+    fn hold_posture(&mut self) -> Result<(), MechanicsError> {
+        let scale = self.model.total_mass() * self.model.gravity.max(1.0);
+        for _ in 0..4 {
+            self.place_preloads()?;
+            let q0 = self.model.posture.clone();
+            let (r, ..) = self.static_tangent(&q0);
+            if r.amax() <= 1e-11 * scale {
+                break;
+            }
+        }
+        Ok(())
+    }
+
     fn place_preloads(&mut self) -> Result<(), MechanicsError> {
         let q0 = self.model.posture.clone();
         let (r, _, terms, g) = self.static_tangent(&q0);
