@@ -30,13 +30,13 @@ pose:                             # deg, from the segment orientations of this p
   shoulder: 5.4243
   elbow: -46.6911
 joints:
-  lumbar_axial:  { stiffness: 414925, damping: 1200 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv; models/README.md); damping ASSUMED
-  lumbar:        { stiffness: 426.187, damping: 40 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv; models/README.md) (tied to thoracic; above the trunk's gravity stiffness m g l ~ 100 N m/rad); damping ASSUMED
-  thoracic:      { stiffness: 426.187, damping: 40 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv; models/README.md) (tied to lumbar); damping ASSUMED
+  lumbar_axial:  { stiffness: 414925, damping: 1200 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, fitted before the softening search and the feet's law; models/README.md); damping ASSUMED
+  lumbar:        { stiffness: 426.187, damping: 40 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, fitted before the softening search and the feet's law; models/README.md) (tied to thoracic; above the trunk's gravity stiffness m g l ~ 100 N m/rad); damping ASSUMED
+  thoracic:      { stiffness: 426.187, damping: 40 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, fitted before the softening search and the feet's law; models/README.md) (tied to lumbar); damping ASSUMED
   visc_x:        { stiffness: 5000, damping: 100 }   # ASSUMED (fore-aft suspension of the viscera, about 5 Hz)
-  visc_z:        { stiffness: 13053.1, damping: 128.911 }   # FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv; models/README.md)
-  neck:          { stiffness: 305.992, damping: 8 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv; models/README.md) (tied to head); damping ASSUMED
-  head:          { stiffness: 305.992, damping: 8 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv; models/README.md) (tied to neck); damping ASSUMED
+  visc_z:        { stiffness: 13053.1, damping: 128.911 }   # FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, fitted before the softening search and the feet's law; models/README.md)
+  neck:          { stiffness: 305.992, damping: 8 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, fitted before the softening search and the feet's law; models/README.md) (tied to head); damping ASSUMED
+  head:          { stiffness: 305.992, damping: 8 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, fitted before the softening search and the feet's law; models/README.md) (tied to neck); damping ASSUMED
   hip:           { stiffness: 500, damping: 20 }   # ASSUMED (passive hip; the thighs also rest on the seat)
   knee:          { stiffness: 500, damping: 20 }   # ASSUMED (passive knee; the feet also rest on the floor)
   shoulder:      { stiffness: 50, damping: 2 }   # ASSUMED (relaxed shoulder; the hands rest in the lap or on the wheel)
@@ -49,8 +49,8 @@ couplings:
   - name: ischial
     a: { link: pelvis, point: [0.00000, 0.0, -0.09000] }
     b: { support: seat_pan }
-    # normal k1, c1: FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv; models/README.md) (first start: Wei & Griffin (1998) J Sound Vib 212:855, 42.9 kN/m, 721 N s/m); shear ASSUMED
-    # pitch: buttock pressure distribution (Winkler patch k L^2/12), FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv; models/README.md)
+    # normal k1, c1: FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, fitted before the softening search and the feet's law; models/README.md) (first start: Wei & Griffin (1998) J Sound Vib 212:855, 42.9 kN/m, 721 N s/m); shear ASSUMED
+    # pitch: buttock pressure distribution (Winkler patch k L^2/12), FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, fitted before the softening search and the feet's law; models/README.md)
     # car seat: seat cushion in series, Liang & Chiang 2008 Table 4 (Cho & Yoon 2001) rows ksv1, csv1 (normal) and ksh1, csh1 (shear)
     normal: { stiffness: 128366, damping: 2238.08, series: { stiffness: 36150, damping: 178.5 } }
     shear:  { stiffness: 20000, damping: 400, series: { stiffness: 110650, damping: 308 } }
@@ -59,7 +59,7 @@ couplings:
   - name: thigh
     a: { link: thighs, point: [0.23221, 0.0, -0.09000] }
     b: { support: seat_pan }
-    # normal k1, c1: FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv; models/README.md); shear ASSUMED
+    # normal k1, c1: FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, fitted before the softening search and the feet's law; models/README.md); shear ASSUMED
     # car seat: seat cushion in series, Liang & Chiang 2008 Table 4 (Cho & Yoon 2001) rows ksv2, csv2 (normal) and ksh2, csh2 (shear)
     normal: { stiffness: 40196.8, damping: 2951.32, series: { stiffness: 36150, damping: 178.5 } }
     shear:  { stiffness: 10000, damping: 200, series: { stiffness: 110650, damping: 308 } }
@@ -67,14 +67,15 @@ couplings:
   - name: feet
     a: { link: feet, point: [0.04943, 0.0, -0.08000] }
     b: { support: floor }
-    # ASSUMED (upper end of the soft-tissue range)
-    normal: { stiffness: 100000, damping: 1000 }
+    # ASSUMED (upper end of the soft-tissue range; _K1_FEET below)
+    # normal: the buttock's standard-linear-solid law scaled to the feet (ks/k1, cs/ks as the ischial contact's, slip force in proportion to k1; ASSUMED, see models/tools/occupant.py)
+    normal: { stiffness: 100000, damping: 1000, series: { stiffness: 15580.4, damping: 7404.93, slip_force: 85.6924 } }
     shear:  { stiffness: 50000, damping: 500 }
     unilateral: true
   - name: lumbar_back
     a: { link: abdomen, point: [-0.11000, 0.0, 0.10775] }
     b: { support: backrest }
-    # normal stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv; models/README.md) (tied to thoracic_back); damping and shear ASSUMED
+    # normal stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, fitted before the softening search and the feet's law; models/README.md) (tied to thoracic_back); damping and shear ASSUMED
     # car seat: back cushion in series normal to the backrest, half of Liang & Chiang 2008 Table 4 (Cho & Yoon 2001) rows ksh3, csh3 (read as models/published/README.md does); along the backrest the slip interface stays (one series element per component), so ksv3, csv3 are not used
     normal: { stiffness: 3723.08, damping: 400, series: { stiffness: 106600, damping: 336 } }
     shear:  { stiffness: 5000, damping: 100, series: { stiffness: 0, damping: 1000 } }

@@ -212,7 +212,8 @@ def fitted_values(path):
 
 F = fitted_values("models/fits/occupant-joint.fitted.csv")
 JOINT_FIT = ("FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources "
-             "in that file; the values in models/fits/occupant-joint.fitted.csv; models/README.md)")
+             "in that file; the values in models/fits/occupant-joint.fitted.csv, fitted before the softening search "
+             "and the feet's law; models/README.md)")
 JOINTS = {
     "lumbar_axial": (F["joints.lumbar_axial.stiffness"], 1.2e3, "stiffness " + JOINT_FIT + "; damping ASSUMED"),
     "lumbar":       (F["joints.lumbar.stiffness;joints.thoracic.stiffness"], 40.0, "stiffness " + JOINT_FIT + " (tied to thoracic; above the trunk's gravity stiffness m g l ~ 100 N m/rad); damping ASSUMED"),
@@ -234,7 +235,7 @@ CONTACTS = {
                 "normal k1, c1: " + JOINT_FIT + " (first start: Wei & Griffin (1998) J Sound Vib 212:855, "
                 "42.9 kN/m, 721 N s/m); shear ASSUMED"),
     "thigh": ((F["couplings.thigh.normal.stiffness"], F["couplings.thigh.normal.damping"]), (1.0e4, 200.0), "normal k1, c1: " + JOINT_FIT + "; shear ASSUMED"),
-    "feet": ((1.0e5, 1.0e3), (5.0e4, 5.0e2), "ASSUMED (upper end of the soft-tissue range)"),
+    "feet": ((1.0e5, 1.0e3), (5.0e4, 5.0e2), "ASSUMED (upper end of the soft-tissue range; _K1_FEET below)"),
     "lumbar_back": ((F["couplings.lumbar_back.normal.stiffness;couplings.thoracic_back.normal.stiffness"], 4.0e2), (5.0e3, 1.0e2),
                     "normal stiffness " + JOINT_FIT + " (tied to thoracic_back); damping and shear ASSUMED"),
     "thoracic_back": ((F["couplings.lumbar_back.normal.stiffness;couplings.thoracic_back.normal.stiffness"], 4.0e2), (5.0e3, 1.0e2), "as lumbar_back (tied)"),
@@ -242,8 +243,8 @@ CONTACTS = {
     "hands_wheel": ((2.0e4, 2.0e2), (2.0e4, 2.0e2), "ASSUMED (a light grip on the wheel rim)"),
 }
 
-SOFT_KS = float(os.environ.get("SEATDYN_SOFT_KS", "4.5e4"))   # set by the softening search (models/README.md)
-SOFT_F = float(os.environ.get("SEATDYN_SOFT_F", "80"))
+SOFT_KS = float(os.environ.get("SEATDYN_SOFT_KS", "2.0e4"))   # set by the softening search (models/README.md)
+SOFT_F = float(os.environ.get("SEATDYN_SOFT_F", "110"))
 BACK_SLIP = F["couplings.lumbar_back.shear.series.damping;couplings.thoracic_back.shear.series.damping"]
 # The contacts' laws beyond a linear spring-damper (posture YAML `series`, `pitch`): each names what it models.
 #  * ischial, thigh: buttock and thigh tissue as a standard-linear-solid chain, the element itself (k1, c1) in
@@ -263,6 +264,14 @@ SLS_NOTE = ("normal: standard-linear-solid chain with a slip damper in `series` 
             "series stiffness and slip_force FITTED by the softening search against Fairley & Griffin (1989) "
             "(models/README.md)")
 SLIP = (SOFT_KS, F["couplings.ischial.normal.series.damping;couplings.thigh.normal.series.damping"], SOFT_F)
+# The soles' tissue follows the buttock's law, scaled to the feet's stiffness: the same ratio ks/k1 and time
+# constant cs/ks, the slip force in proportion to k1. Without it the chains under the buttocks relax and the
+# feet do not, so the weight is shared between seat and feet one way statically and another at 0.5 Hz, and the
+# 0.5 Hz apparent mass exceeds the static seat-pan load by 10 % (measured; models/README.md).
+_K1_ISCHIAL, _K1_FEET = F["couplings.ischial.normal.stiffness"], 1.0e5
+FEET_SLIP = (SLIP[0] * _K1_FEET / _K1_ISCHIAL, SLIP[1] * _K1_FEET / _K1_ISCHIAL, SLIP[2] * _K1_FEET / _K1_ISCHIAL)
+FEET_NOTE = ("normal: the buttock's standard-linear-solid law scaled to the feet (ks/k1, cs/ks as the ischial "
+             "contact's, slip force in proportion to k1; ASSUMED, see models/tools/occupant.py)")
 CONTACT_LAWS = {
     "ischial": dict(normal_series=SLIP, pitch=(F["couplings.ischial.pitch.stiffness"], F["couplings.ischial.pitch.damping"]),
                     notes=[SLS_NOTE, "pitch: buttock pressure distribution (Winkler patch k L^2/12), " + JOINT_FIT]),
@@ -272,6 +281,7 @@ CONTACT_LAWS = {
                                + JOINT_FIT + " (at the lower bound: the fit wants no vertical force through a vertical backrest)"]),
     "thoracic_back": dict(shear_series=(0.0, BACK_SLIP, None),
                           notes=["shear: as lumbar_back (tied)"]),
+    "feet": dict(normal_series=FEET_SLIP, notes=[FEET_NOTE]),
 }
 
 
