@@ -453,22 +453,36 @@ fn travel_and_force_rms(posture: &str, class: char, speed: f64) -> (f64, f64, f6
     )
 }
 
+/// The travel and force table of docs/control.md, and what it shows: the skyhook holds the body with less
+/// suspension travel than the passive car, and the velocity PID's integral (a spring to the sky) lets the
+/// suspension travel more. Run with `--nocapture` to print the table.
 #[test]
-#[ignore = "a measurement for the docs, not a check"]
-fn travel_and_force_table() {
-    for p in [
+fn skyhook_shortens_and_the_velocity_pid_lengthens_the_suspension_travel() {
+    let rows: Vec<[f64; 3]> = [
         "postures/vehicles/quarter-car.yaml",
         ACTIVE,
         "postures/vehicles/quarter-car-active-skyhook.yaml",
-    ] {
-        for class in ['C', 'D'] {
-            let (t, s, a) = travel_and_force_rms(p, class, 20.0);
-            println!(
-                "{p} {class}: travel {:.2} mm, passive suspension {s:.0} N, actuator {a:.0} N",
-                t * 1e3
-            );
-        }
-    }
+    ]
+    .iter()
+    .map(|p| {
+        let (t, s, a) = travel_and_force_rms(p, 'C', 20.0);
+        println!(
+            "{p} C: travel {:.2} mm, passive suspension {s:.0} N, actuator {a:.0} N",
+            t * 1e3
+        );
+        [t, s, a]
+    })
+    .collect();
+    let (passive, pid, skyhook) = (rows[0][0], rows[1][0], rows[2][0]);
+    assert!(
+        skyhook < passive,
+        "skyhook {skyhook} m vs passive {passive} m"
+    );
+    assert!(pid > passive, "PID {pid} m vs passive {passive} m");
+    assert!(
+        rows[0][2] == 0.0 && rows[1][2] > 0.0 && rows[2][2] > 0.0,
+        "{rows:?}"
+    );
 }
 
 #[test]
