@@ -68,8 +68,8 @@ couplings:
     a: { link: feet, point: [0.04943, 0.0, -0.08000] }
     b: { support: floor }
     # ASSUMED (upper end of the soft-tissue range; _K1_FEET below)
-    # normal: the buttock's standard-linear-solid law scaled to the feet (ks/k1, cs/ks as the ischial contact's, slip force in proportion to k1; ASSUMED, see models/tools/occupant.py)
-    normal: { stiffness: 100000, damping: 1000, series: { stiffness: 15580.4, damping: 7404.93, slip_force: 85.6924 } }
+    # car seat: the soles' tissue at its small-amplitude (linear) limit, as the seat contacts'
+    normal: { stiffness: 100000, damping: 1000 }
     shear:  { stiffness: 50000, damping: 500 }
     unilateral: true
   - name: lumbar_back
@@ -78,7 +78,7 @@ couplings:
     # normal stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, fitted before the softening search and the feet's law; models/README.md) (tied to thoracic_back); damping and shear ASSUMED
     # car seat: back cushion in series normal to the backrest, half of Liang & Chiang 2008 Table 4 (Cho & Yoon 2001) rows ksh3, csh3 (read as models/published/README.md does); along the backrest the slip interface stays (one series element per component), so ksv3, csv3 are not used
     normal: { stiffness: 3723.08, damping: 400, series: { stiffness: 106600, damping: 336 } }
-    shear:  { stiffness: 5000, damping: 100, series: { stiffness: 0, damping: 1000 } }
+    shear:  { stiffness: 5000, damping: 100, series: { stiffness: 0, damping: 20.0005 } }
     unilateral: true
   - name: thoracic_back
     a: { link: thorax, point: [-0.11000, 0.0, 0.08535] }
@@ -86,7 +86,7 @@ couplings:
     # as lumbar_back (tied)
     # car seat: the other half of Liang & Chiang 2008 Table 4 (Cho & Yoon 2001) rows ksh3, csh3, as lumbar_back
     normal: { stiffness: 3723.08, damping: 400, series: { stiffness: 106600, damping: 336 } }
-    shear:  { stiffness: 5000, damping: 100, series: { stiffness: 0, damping: 1000 } }
+    shear:  { stiffness: 5000, damping: 100, series: { stiffness: 0, damping: 20.0005 } }
     unilateral: true
   - name: hands_lap
     a: { link: forearms, point: [0.00000, 0.0, -0.33700] }

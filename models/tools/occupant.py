@@ -298,12 +298,15 @@ CAR_SEAT = {
                     notes=[f"car seat: seat cushion in series, {CY} rows ksv1, csv1 (normal) and ksh1, csh1 (shear)"]),
     "thigh": dict(normal_series=(36150.0, 178.5, None), shear_series=(110650.0, 308.0, None),
                   notes=[f"car seat: seat cushion in series, {CY} rows ksv2, csv2 (normal) and ksh2, csh2 (shear)"]),
-    "lumbar_back": dict(normal_series=(213200.0 / 2, 672.0 / 2, None), shear_series=(0.0, 1.0e3, None),
+    "lumbar_back": dict(normal_series=(213200.0 / 2, 672.0 / 2, None), shear_series=(0.0, BACK_SLIP, None),
                         notes=[f"car seat: back cushion in series normal to the backrest, half of {CY} rows ksh3, csh3 "
                                "(read as models/published/README.md does); along the backrest the slip interface stays "
                                "(one series element per component), so ksv3, csv3 are not used"]),
-    "thoracic_back": dict(normal_series=(213200.0 / 2, 672.0 / 2, None), shear_series=(0.0, 1.0e3, None),
+    "thoracic_back": dict(normal_series=(213200.0 / 2, 672.0 / 2, None), shear_series=(0.0, BACK_SLIP, None),
                           notes=[f"car seat: the other half of {CY} rows ksh3, csh3, as lumbar_back"]),
+    # The soles take their linear limit too, like the buttock and thigh tissue above: a relaxing chain under the
+    # feet alone would share the weight between seat and feet one way statically and another at 0.5 Hz.
+    "feet": dict(notes=["car seat: the soles' tissue at its small-amplitude (linear) limit, as the seat contacts'"]),
 }
 
 
