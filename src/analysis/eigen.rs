@@ -92,6 +92,48 @@ pub fn state_matrix(lin: &LinearModel) -> Option<DMatrix<f64>> {
     Some(a)
 }
 
+/// The map B from generalised forces f (M q̈ + C q̇ + K q = f) to the state's rate, ẋ = A x + B f, over the
+/// same state as [`state_matrix`]: [0; M⁻¹] when every coordinate has mass; with massless nodes b their
+/// rates take C_bb⁻¹ f_b and the massive accelerations M_aa⁻¹ (f_a − C_ab C_bb⁻¹ f_b). None in the
+/// descriptor case (acceleration feedback), where the modal FRF is not used.
+pub fn input_matrix(lin: &LinearModel) -> Option<DMatrix<f64>> {
+    let n = lin.ndof();
+    if !is_symmetric(&lin.m) {
+        return None;
+    }
+    let massless: Vec<usize> = (0..n)
+        .filter(|&i| (0..n).all(|j| lin.m[(i, j)] == 0.0 && lin.m[(j, i)] == 0.0))
+        .collect();
+    let massive: Vec<usize> = (0..n).filter(|i| !massless.contains(i)).collect();
+    let na = massive.len();
+    let pick = |m: &DMatrix<f64>, rows: &[usize], cols: &[usize]| {
+        DMatrix::from_fn(rows.len(), cols.len(), |i, j| m[(rows[i], cols[j])])
+    };
+    let chol = pick(&lin.m, &massive, &massive).cholesky()?;
+    let minv = chol.inverse();
+    let mut b = DMatrix::zeros(n + na, n);
+    for ia in 0..na {
+        for ja in 0..na {
+            b[(n + ia, massive[ja])] = minv[(ia, ja)];
+        }
+    }
+    if !massless.is_empty() {
+        let cbb_inv = pick(&lin.c, &massless, &massless).try_inverse()?;
+        let coupling = -(&minv * pick(&lin.c, &massive, &massless) * &cbb_inv);
+        for (ib, &i) in massless.iter().enumerate() {
+            for (jb, &j) in massless.iter().enumerate() {
+                b[(i, j)] = cbb_inv[(ib, jb)];
+            }
+        }
+        for ia in 0..na {
+            for (jb, &j) in massless.iter().enumerate() {
+                b[(n + ia, j)] = coupling[(ia, jb)];
+            }
+        }
+    }
+    Some(b)
+}
+
 /// Whether M is symmetric to round-off (the dual-number tangent of a tree's kinetic energy is, up to a
 /// few ulps; a controller's acceleration feedback is not).
 pub fn is_symmetric(m: &DMatrix<f64>) -> bool {

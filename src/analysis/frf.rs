@@ -175,10 +175,11 @@ pub fn frequency_response(
     } else {
         decompose(lin)
     };
-    // Modal superposition needs the second-order state [δq; δq̇]; a model with massless series nodes
-    // (a reduced state) is solved directly, which is exact too.
-    // An unsymmetric M (acceleration feedback of a controller) is solved directly too.
-    let eig = eig.filter(|e| e.v.nrows() == 2 * lin.ndof() && super::eigen::is_symmetric(&lin.m));
+    // Modal superposition over the state of `eigen::state_matrix` ([δq; δq̇_a], reduced when series nodes
+    // are massless) with its force map B; an unsymmetric M (acceleration feedback of a controller) has
+    // no B and is solved directly, which is exact too.
+    let input_map = eig.as_ref().and_then(|_| super::eigen::input_matrix(lin));
+    let eig = eig.filter(|_| input_map.is_some());
     let use_modal = match (method, &eig) {
         (Method::Modal, Some(_)) => true,
         (Method::Modal, None) => return Err(FrfError::NoModes),
@@ -187,7 +188,14 @@ pub fn frequency_response(
     };
     let split = Split::new(lin).ok_or(FrfError::Singular(0.0))?;
     let raw: Vec<Raw> = match (use_modal, &eig) {
-        (true, Some(e)) => modal(lin, e, &split, &omegas, inputs),
+        (true, Some(e)) => modal(
+            lin,
+            e,
+            input_map.as_ref().expect("filtered above"),
+            &split,
+            &omegas,
+            inputs,
+        ),
         _ => direct(lin, &split, &omegas, inputs, frequencies_hz)?,
     };
     let quantities = quantities(model);
@@ -270,6 +278,7 @@ impl Split {
 fn modal(
     lin: &LinearModel,
     e: &StateEigen,
+    input_map: &DMatrix<f64>,
     split: &Split,
     omegas: &[f64],
     inputs: &[usize],
@@ -280,24 +289,21 @@ fn modal(
     let rows_f = complex(&lin.f_q) * &vq;
     let rows_v = complex(&lin.f_qd) * &vq;
     let (ns, nf) = (rows_s.nrows(), rows_f.nrows());
-    let mut p = DMatrix::<C64>::zeros(ns + 2 * nf, 2 * n);
+    let states = e.v.nrows();
+    let mut p = DMatrix::<C64>::zeros(ns + 2 * nf, states);
     p.rows_mut(0, ns).copy_from(&rows_s);
     p.rows_mut(ns, nf).copy_from(&rows_f);
     p.rows_mut(ns + nf, nf).copy_from(&rows_v);
     let (p_re, p_im) = (p.map(|x| x.re), p.map(|x| x.im));
-    let chol = lin
-        .m
-        .clone()
-        .cholesky()
-        .expect("decompose() succeeded, so M is positive definite");
-    let w_lower = e.w.columns(n, n).into_owned();
-    let ge_all = &w_lower * complex(&chol.solve(&split.e));
-    let gr_all = &w_lower * complex(&split.r);
+    // g = W B (E, M R): with every coordinate massive B = [0; M⁻¹], so W B M R = W_lower R.
+    let wb = &e.w * complex(input_map);
+    let ge_all = &wb * complex(&split.e);
+    let gr_all = &wb * complex(&(&lin.m * &split.r));
     let rigid_s = &lin.sensors * &split.r;
     inputs
         .iter()
         .map(|&i| {
-            let weights = DMatrix::from_fn(2 * n, omegas.len(), |r, f| {
+            let weights = DMatrix::from_fn(states, omegas.len(), |r, f| {
                 let jw = C64::new(0.0, omegas[f]);
                 (ge_all[(r, i)] / jw - gr_all[(r, i)]) / (jw - e.lambda[r])
             });

@@ -107,9 +107,14 @@ fn the_body_is_passive_the_seat_impedance_has_a_non_negative_real_part() {
 
 #[test]
 fn modal_and_direct_evaluations_agree() {
-    let sys = system(BRANCHED);
-    let lin = linearise(&sys);
-    let freqs: Vec<f64> = (1..=120).map(|i| 0.25 * i as f64).collect();
+    assert_modal_matches_direct(&system(BRANCHED), 120);
+}
+
+/// The modal and the direct FRF of `sys` agree to 1e-9 of each quantity's largest magnitude, on `n`
+/// frequencies 0.25 Hz apart.
+pub(crate) fn assert_modal_matches_direct(sys: &seatdyn::mechanics::System, n: usize) {
+    let lin = linearise(sys);
+    let freqs: Vec<f64> = (1..=n).map(|i| 0.25 * i as f64).collect();
     let inputs: Vec<usize> = (0..sys.model.inputs.len()).collect();
     let a = frequency_response(&sys.model, &lin, &freqs, &inputs, Method::Modal).unwrap();
     let b = frequency_response(&sys.model, &lin, &freqs, &inputs, Method::Direct).unwrap();

@@ -175,3 +175,10 @@ fn bad_slip_laws_are_refused_with_the_line() {
     let e = crate::bushings::load_error(&nothing, ONE_MASS_URDF);
     assert!(e.contains("passes no force"), "{e}");
 }
+
+#[test]
+fn modal_superposition_over_the_reduced_state_is_the_direct_solve() {
+    // The occupant's tissue chains add massless nodes: the modal FRF runs over [δq; δq̇ of the massive
+    // coordinates] with the nodes' force map, and must agree with the direct complex solve.
+    crate::limits::assert_modal_matches_direct(&system("postures/normal-backrest-20.yaml"), 80);
+}
