@@ -40,6 +40,9 @@ pub struct TuneArgs {
 pub fn run(args: &TuneArgs) -> anyhow::Result<()> {
     let model = Model::load(&args.posture)?;
     super::refuse_inputs(&ReadFiles::of_model(&model), args.output.as_deref())?;
+    if let Some(out) = &args.output {
+        same_folder(&args.posture, out)?;
+    }
     let index = find_actuator(&model, &args.actuator)?;
     if !is_pid(&model, index) {
         return Err(TuneError::NotPid(args.actuator.clone()).into());
@@ -78,5 +81,25 @@ pub fn run(args: &TuneArgs) -> anyhow::Result<()> {
         super::write_output(Some(out), |w| w.write_all(tuned.as_bytes()))?;
         eprintln!("tuned posture written to {}", out.display());
     }
+    Ok(())
+}
+
+/// The posture's `model:` path is relative to it, and is copied as written: the tuned posture must sit in
+/// the same folder to find its URDF.
+fn same_folder(input: &std::path::Path, output: &std::path::Path) -> anyhow::Result<()> {
+    let folder = |p: &std::path::Path| {
+        let parent = p.parent().filter(|d| !d.as_os_str().is_empty());
+        std::fs::canonicalize(parent.unwrap_or(std::path::Path::new(".")))
+    };
+    let (a, b) = (
+        folder(input)?,
+        folder(output).with_context(|| format!("cannot write {}", output.display()))?,
+    );
+    anyhow::ensure!(
+        a == b,
+        "-o {}: write the tuned posture next to {} (its `model:` path is relative to the posture's folder and is copied as it is)",
+        output.display(),
+        input.display()
+    );
     Ok(())
 }

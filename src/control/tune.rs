@@ -237,7 +237,15 @@ pub fn retuned_text(
         .chars()
         .take_while(|c| *c == ' ')
         .collect();
-    lines.insert(ctrl_line - 1, format!("{indent}# {provenance}"));
+    // A retuned posture keeps one provenance line: the previous tuning's is replaced.
+    let line = format!("{indent}# {provenance}");
+    match ctrl_line
+        .checked_sub(2)
+        .filter(|&i| lines[i].contains("tuned by seatdyn tune"))
+    {
+        Some(i) => lines[i] = line,
+        None => lines.insert(ctrl_line - 1, line),
+    }
     let mut out = String::new();
     for l in lines {
         let _ = writeln!(out, "{l}");
