@@ -15,7 +15,7 @@ const INVOLVED: f64 = 0.1;
 
 /// A statically unstable posture.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("posture `{posture}` is statically unstable: its linear model has a motion that grows by a factor e every {:.3} s, mostly in {}\n  hint: the springs holding these coordinates are too soft to carry the body against gravity (an inverted pendulum); stiffen them or support the body", 1.0 / growth_rate, dofs.join(", "))]
+#[error("posture `{posture}` is statically unstable: its linear model has a motion that grows by a factor e every {:.3} s, mostly in {}\n  hint: {}", 1.0 / growth_rate, dofs.join(", "), if *controlled { "its controllers' gains destabilise the closed loop (lower them, or see `seatdyn tune`, docs/control.md), or the springs holding these coordinates are too soft to carry the body" } else { "the springs holding these coordinates are too soft to carry the body against gravity (an inverted pendulum); stiffen them or support the body" })]
 pub struct Unstable {
     /// The posture.
     pub posture: String,
@@ -23,6 +23,8 @@ pub struct Unstable {
     pub growth_rate: f64,
     /// The coordinates of the growing motion, largest first.
     pub dofs: Vec<String>,
+    /// The model has actuators: the closed loop, not the springs, may be what is unstable.
+    pub controlled: bool,
 }
 
 /// Checks that no eigenvalue of `lin` has a positive real part. A model whose eigenvalues cannot be
@@ -55,5 +57,6 @@ pub fn check_stability(model: &Model, lin: &LinearModel) -> Result<(), Unstable>
             .iter()
             .map(|&i| model.dofs[i].name.clone())
             .collect(),
+        controlled: !model.actuators.is_empty(),
     })
 }
