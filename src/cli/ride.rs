@@ -17,7 +17,8 @@ use seatdyn::validation::sensitivity::Shard;
 /// Arguments of `seatdyn ride`.
 #[derive(clap::Args, Debug)]
 pub struct RideArgs {
-    /// The vehicle posture (YAML): each input channel moves the road supports under one axle in z.
+    /// The vehicle posture (YAML), or an assembly of an occupant on a vehicle (docs/ride.md): each input
+    /// channel moves the road supports under one axle in z.
     pub posture: PathBuf,
     /// The road: `iso8608:C` (class A–H), `iso8608:gd=256e-6,w=2`, `bump:height=0.05,length=0.5`,
     /// `step:height=0.03`, `pothole:depth=0.05,length=0.4`, `polyline:0,0;10,0.05`, `csv:PROFILE.csv`;
