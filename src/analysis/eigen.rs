@@ -27,6 +27,21 @@ pub struct StateEigen {
     pub condition: f64,
 }
 
+/// The coordinates whose row and column of M are zero (massless series nodes), and the others.
+fn mass_partition(lin: &LinearModel) -> (Vec<usize>, Vec<usize>) {
+    let n = lin.ndof();
+    let massless: Vec<usize> = (0..n)
+        .filter(|&i| (0..n).all(|j| lin.m[(i, j)] == 0.0 && lin.m[(j, i)] == 0.0))
+        .collect();
+    let massive = (0..n).filter(|i| !massless.contains(i)).collect();
+    (massless, massive)
+}
+
+/// The submatrix of `m` on `rows` × `cols`.
+fn pick(m: &DMatrix<f64>, rows: &[usize], cols: &[usize]) -> DMatrix<f64> {
+    DMatrix::from_fn(rows.len(), cols.len(), |i, j| m[(rows[i], cols[j])])
+}
+
 /// The state matrix A, or None when the massive block of M is not positive definite or a massless
 /// coordinate has no damping.
 ///
@@ -36,9 +51,7 @@ pub struct StateEigen {
 /// the usual [δq; δq̇] when every coordinate has mass.
 pub fn state_matrix(lin: &LinearModel) -> Option<DMatrix<f64>> {
     let n = lin.ndof();
-    let massless: Vec<usize> = (0..n)
-        .filter(|&i| (0..n).all(|j| lin.m[(i, j)] == 0.0 && lin.m[(j, i)] == 0.0))
-        .collect();
+    let (massless, massive) = mass_partition(lin);
     let first_order: Vec<usize> = (0..n)
         .filter(|&j| (0..n).all(|i| lin.m[(i, j)] == 0.0))
         .collect();
@@ -47,11 +60,7 @@ pub fn state_matrix(lin: &LinearModel) -> Option<DMatrix<f64>> {
         // unsymmetric: the general descriptor form.
         return descriptor_state_matrix(lin, &first_order);
     }
-    let massive: Vec<usize> = (0..n).filter(|i| !massless.contains(i)).collect();
     let (na, nb) = (massive.len(), massless.len());
-    let pick = |m: &DMatrix<f64>, rows: &[usize], cols: &[usize]| {
-        DMatrix::from_fn(rows.len(), cols.len(), |i, j| m[(rows[i], cols[j])])
-    };
     let all: Vec<usize> = (0..n).collect();
     // ẋ_b = −C_bb⁻¹ (C_ba v_a + K_b· x) = D_v v_a + D_x x.
     let (dv, dx) = if nb == 0 {
@@ -101,14 +110,8 @@ pub fn input_matrix(lin: &LinearModel) -> Option<DMatrix<f64>> {
     if !is_symmetric(&lin.m) {
         return None;
     }
-    let massless: Vec<usize> = (0..n)
-        .filter(|&i| (0..n).all(|j| lin.m[(i, j)] == 0.0 && lin.m[(j, i)] == 0.0))
-        .collect();
-    let massive: Vec<usize> = (0..n).filter(|i| !massless.contains(i)).collect();
+    let (massless, massive) = mass_partition(lin);
     let na = massive.len();
-    let pick = |m: &DMatrix<f64>, rows: &[usize], cols: &[usize]| {
-        DMatrix::from_fn(rows.len(), cols.len(), |i, j| m[(rows[i], cols[j])])
-    };
     let chol = pick(&lin.m, &massive, &massive).cholesky()?;
     let minv = chol.inverse();
     let mut b = DMatrix::zeros(n + na, n);
