@@ -109,6 +109,21 @@ def parse_urdf(path):
 # --------------------------------------------------------------------------------------------- model
 
 
+def input_symbols(inputs):
+    """The posture's inputs as sympy symbols, channels in file order and directions as listed: (names "ch:d",
+    u, u-dot as column matrices, {channel: {x, z, pitch}} with 0 for the directions a channel lacks)."""
+    names, us, uds, channel_u = [], [], [], {}
+    for ch, dirs in inputs.items():
+        comp = {"x": sp.Integer(0), "z": sp.Integer(0), "pitch": sp.Integer(0)}
+        for d in dirs:
+            names.append("%s:%s" % (ch, d))
+            comp[d] = sp.Symbol("u_%s_%s" % (ch, d))
+            us.append(comp[d])
+            uds.append(sp.Symbol("ud_%s_%s" % (ch, d)))
+        channel_u[ch] = comp
+    return names, sp.Matrix(us), sp.Matrix(uds), channel_u
+
+
 class Frames:
     """What every derivation here shares: points of link frames, values at the posture, total time
     derivatives and support frames (needs self.frame, self.q, self.q0_exact, self.u, self.qd, self.ud,
@@ -178,23 +193,7 @@ class Reference(Frames):
         self.q = sp.Matrix(sp.symbols("q0:%d" % n))
         self.qd = sp.Matrix(sp.symbols("qd0:%d" % n))
 
-        # ---- inputs: channel order as in the file, directions in listed order
-        self.input_names, usyms, udsyms = [], [], []
-        self.channel_u = {}
-        for ch, dirs in P["inputs"].items():
-            comp = {"x": sp.Integer(0), "z": sp.Integer(0), "pitch": sp.Integer(0)}
-            compd = dict(comp)
-            for d in dirs:
-                name = "%s:%s" % (ch, d)
-                s = sp.Symbol("u_%s_%s" % (ch, d))
-                sd = sp.Symbol("ud_%s_%s" % (ch, d))
-                self.input_names.append(name)
-                usyms.append(s)
-                udsyms.append(sd)
-                comp[d], compd[d] = s, sd
-            self.channel_u[ch] = comp
-        self.u = sp.Matrix(usyms)
-        self.ud = sp.Matrix(udsyms)
+        self.input_names, self.u, self.ud, self.channel_u = input_symbols(P["inputs"])
 
         self._kinematics(root0, free)
         self._energies()

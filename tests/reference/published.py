@@ -28,7 +28,7 @@ import sympy as sp
 import yaml
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from lagrange import Frames, num, parse_urdf, rot, x_axis, z_axis  # noqa: E402  (the shared conventions)
+from lagrange import Frames, input_symbols, num, parse_urdf, rot, x_axis, z_axis  # noqa: E402  (the shared conventions)
 
 mpmath.mp.dps = 40
 
@@ -90,19 +90,7 @@ class Published(Frames):
         self.n = n
         self.q = sp.Matrix(sp.symbols("q0:%d" % n))
         self.qd = sp.Matrix(sp.symbols("qd0:%d" % n))
-        self.input_names, us, uds = [], [], []
-        self.channel_u = {}
-        for ch, dirs in P["inputs"].items():
-            comp = {"x": sp.Integer(0), "z": sp.Integer(0), "pitch": sp.Integer(0)}
-            for d in dirs:
-                self.input_names.append("%s:%s" % (ch, d))
-                s = sp.Symbol("u_%s_%s" % (ch, d))
-                us.append(s)
-                uds.append(sp.Symbol("ud_%s_%s" % (ch, d)))
-                comp[d] = s
-            self.channel_u[ch] = comp
-        self.u = sp.Matrix(us)
-        self.ud = sp.Matrix(uds)
+        self.input_names, self.u, self.ud, self.channel_u = input_symbols(P["inputs"])
         self._kinematics()
         self._energies()
 
