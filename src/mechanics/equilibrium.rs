@@ -215,9 +215,9 @@ impl System {
         let scale = self.model.total_mass() * self.model.gravity.max(1.0);
         for _ in 0..4 {
             self.place_preloads()?;
-            let q0 = self.model.posture.clone();
-            let (r, ..) = self.static_tangent(&q0);
-            if r.amax() <= 1e-11 * scale {
+            // One plain evaluation checks what is left (the tangent is only needed to place more).
+            let r = self.static_evaluation(&self.model.posture).residual;
+            if r.iter().fold(0.0f64, |m, x| m.max(x.abs())) <= 1e-11 * scale {
                 break;
             }
         }

@@ -7,9 +7,6 @@ use seatdyn::analysis::integrator::{simulate, SimulationOptions};
 use seatdyn::analysis::{frequency_response, linearise, Method};
 use seatdyn::mechanics::System;
 
-use seatdyn::mechanics::forces::{ContactLaw, Evaluation, InputMotion};
-use seatdyn::mechanics::kinematics::Coordinates;
-
 use crate::common::{inline_system, system};
 use crate::time_domain::{phasor, sine};
 
@@ -138,16 +135,7 @@ fn a_damper_in_series_carries_no_static_load() {
         "z: {} N vs {weight} N",
         total[1]
     );
-    let (q, z) = (&sys.equilibrium, vec![0.0; sys.model.ndof()]);
-    let u = vec![0.0; sys.model.inputs.len()];
-    let mut e = Evaluation::default();
-    let c = Coordinates { q, qd: &z, qdd: &z };
-    sys.evaluate(
-        c,
-        InputMotion { u: &u, ud: &u },
-        ContactLaw::Bilateral,
-        &mut e,
-    );
+    let e = sys.static_evaluation(&sys.equilibrium);
     for name in ["lumbar_back", "thoracic_back"] {
         let c = sys
             .model
