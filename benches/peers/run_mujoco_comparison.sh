@@ -43,9 +43,10 @@ print()
 for model in ref:
     s = {r["dt"]: r for r in rows if r["model"] == model and r["engine"] == "seatdyn"}
     m = {r["dt"]: r for r in rows if r["model"] == model and r["engine"] == "mujoco"}
-    if 1e-3 in s and 1e-3 in m:
-        print(f'{model}: equal dt = 1 ms: seatdyn / MuJoCo throughput = {s[1e-3]["steps_per_s"]/m[1e-3]["raw_steps_per_s"]:.2f} '
-              f'(vs MuJoCo with the Python driver: {s[1e-3]["steps_per_s"]/m[1e-3]["steps_per_s"]:.2f})')
+    for dt in (1e-3, 5e-4):
+        if dt in s and dt in m:
+            print(f'{model}: equal dt = {dt*1e3:g} ms: seatdyn / MuJoCo throughput = {s[dt]["steps_per_s"]/m[dt]["raw_steps_per_s"]:.2f} '
+                  f'(vs MuJoCo with the Python driver: {s[dt]["steps_per_s"]/m[dt]["steps_per_s"]:.2f})')
     # Equal accuracy: the cheapest MuJoCo run at least as accurate as seatdyn's at dt = 1 ms, else the best MuJoCo
     # run against the cheapest seatdyn run at least as accurate as it.
     target = s[1e-3]["err"]

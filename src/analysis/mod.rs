@@ -8,6 +8,6 @@ pub mod estimation;
 pub mod linear;
 pub mod time;
 
-pub use linear::frf::{frequency_response, Frf, FrfError, Method, Quantity, QuantityKind};
+pub use linear::frf::{frequency_response, Frf, FrfError, FrfPlan, Method, Quantity, QuantityKind};
 pub use linear::linearisation::{linearise, LinearModel};
 pub use linear::modes::{modes, Mode};

@@ -6,7 +6,7 @@ use nalgebra::Complex;
 
 use super::{Axle, RideError, RoadLoad, SensorResult};
 use crate::ride::road::Iso8608;
-use crate::analysis::{frequency_response, LinearModel, Method, QuantityKind};
+use crate::analysis::{FrfPlan, LinearModel, QuantityKind};
 use crate::exposure::Weighting;
 use crate::model::{Direction, Model};
 
@@ -127,10 +127,11 @@ impl WeightingTable<'_> {
 }
 
 /// Every responding sensor direction's r.m.s. and a_w on `road` at `speed`, integrated over `points`
-/// frequencies.
+/// frequencies; `plan` is `lin`'s FRF plan ([`FrfPlan::new`], made once per vehicle).
 pub fn ride(
     model: &Model,
     lin: &LinearModel,
+    plan: &FrfPlan,
     axles: &[Axle],
     road: &Iso8608,
     speed: f64,
@@ -149,7 +150,7 @@ pub fn ride(
     let freqs = grid(road, speed, points);
     let inputs: Vec<usize> = axles.iter().map(|a| a.input).collect();
     let delays: Vec<f64> = axles.iter().map(|a| a.delay(speed)).collect();
-    let frf = frequency_response(model, lin, &freqs, &inputs, Method::Auto)?;
+    let frf = plan.evaluate(model, lin, &freqs, &inputs)?;
     let spectra = RoadSpectra::new(&freqs, &delays, road, speed);
     let mut weights = WeightingTable {
         freqs: &freqs,

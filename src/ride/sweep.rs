@@ -9,7 +9,7 @@ use super::time::TimeOptions;
 use super::{Axle, RideError, RideResult};
 use crate::ride::road::RoadSpec;
 use crate::analysis::time::trajectory::Sample;
-use crate::analysis::LinearModel;
+use crate::analysis::{FrfError, FrfPlan, LinearModel, Method};
 use crate::mechanics::System;
 use crate::batch::Shard;
 
@@ -41,15 +41,20 @@ pub struct Vehicle<'a> {
     pub lin: LinearModel,
     /// Its axles.
     pub axles: Vec<Axle>,
+    /// Its FRF's frequency-independent parts (the eigen-decomposition), made once for every speed; the
+    /// error, if it has none, is the spectral ride's to report.
+    pub frf: Result<FrfPlan, FrfError>,
 }
 
 impl<'a> Vehicle<'a> {
     /// Linearises `sys` and finds its axles.
     pub fn new(sys: &'a System) -> Result<Vehicle<'a>, RideError> {
         let axles = super::axles(&sys.model)?;
+        let lin = crate::analysis::linearise(sys);
         Ok(Vehicle {
             sys,
-            lin: crate::analysis::linearise(sys),
+            frf: FrfPlan::new(&lin, Method::Auto),
+            lin,
             axles,
         })
     }
@@ -87,6 +92,7 @@ pub fn evaluate_observed(
             let r = super::spectral::ride(
                 &vehicle.sys.model,
                 &vehicle.lin,
+                vehicle.frf.as_ref().map_err(|e| e.clone())?,
                 &vehicle.axles,
                 psd,
                 speed,

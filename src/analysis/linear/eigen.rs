@@ -25,6 +25,9 @@ pub struct StateEigen {
     pub w: DMatrix<C64>,
     /// ‖V‖₁ ‖V⁻¹‖₁.
     pub condition: f64,
+    /// The conjugate pairs (Im λ > 0, Im λ < 0): their eigenvalues and eigenvectors are exact
+    /// conjugates. Every other eigenvalue is real, with a real eigenvector.
+    pub pairs: Vec<(usize, usize)>,
 }
 
 /// The coordinates whose row and column of M are zero (massless series nodes), and the others.
@@ -185,27 +188,125 @@ fn descriptor_state_matrix(lin: &LinearModel, first_order: &[usize]) -> Option<D
 }
 
 /// Decomposes A; None when M is singular, the Schur iteration fails or V is singular.
+///
+/// The real Schur form A = Q T Qᵀ (T quasi-triangular: a 2 × 2 block per complex pair) costs about a
+/// quarter of the complex one; its blocks are then triangularised by complex Givens rotations (as
+/// MATLAB's `rsf2csf`) for the back-substitution. Each pair's conjugate member is set to the exact
+/// conjugate of the member with Im λ > 0 (the state matrix is real), so V⁻¹ follows from one real
+/// inverse and the FRF can count each pair once.
 pub fn decompose(lin: &LinearModel) -> Option<StateEigen> {
     let a = state_matrix(lin)?;
     let size = a.nrows();
-    let ac: DMatrix<C64> = a.map(|x| C64::new(x, 0.0));
-    let schur = nalgebra::Schur::try_new(ac, f64::EPSILON, 100 * size.max(10))?;
+    let schur = nalgebra::Schur::try_new(a, f64::EPSILON, 100 * size.max(10))?;
     let (q, t) = schur.unpack();
+    let (u, t, pairs) = complex_schur(&q, &t)?;
     let y = triangular_eigenvectors(&t);
-    let mut v = q * y;
-    for mut col in v.column_iter_mut() {
-        let norm = col.norm();
-        col /= C64::new(norm, 0.0);
+    let mut v = u * y;
+    let mut lambda: Vec<C64> = (0..size).map(|i| t[(i, i)]).collect();
+    let mut is_pair = vec![false; size];
+    for &(p, c) in &pairs {
+        let mut col = v.column(p).into_owned();
+        col /= C64::new(col.norm(), 0.0);
+        v.set_column(p, &col);
+        v.set_column(c, &col.map(|x| x.conj()));
+        lambda[c] = lambda[p].conj();
+        is_pair[p] = true;
+        is_pair[c] = true;
     }
-    let w = v.clone().lu().try_inverse()?;
+    for k in (0..size).filter(|&k| !is_pair[k]) {
+        // A real eigenvalue's eigenvector is real up to the phase the rotations gave it.
+        let col = v.column(k);
+        let big = col.iter().copied().max_by(|a, b| a.norm().total_cmp(&b.norm()))?;
+        let phase = big.conj() / big.norm();
+        let real = col.map(|x| C64::new((x * phase).re, 0.0));
+        let norm = real.norm();
+        v.set_column(k, &(real / C64::new(norm, 0.0)));
+        lambda[k] = C64::new(lambda[k].re, 0.0);
+    }
+    let w = inverse_by_pairs(&v, &pairs)?;
     let condition = one_norm(&v) * one_norm(&w);
-    let lambda = (0..size).map(|i| t[(i, i)]).collect();
     Some(StateEigen {
         lambda,
         v,
         w,
         condition,
+        pairs,
     })
+}
+
+/// The complex Schur form U Tc Uᴴ of a real Schur form Q T Qᵀ: each 2 × 2 block (a complex pair) is
+/// made triangular by a Givens rotation, the eigenvalue with Im λ > 0 first. Also returns each pair's
+/// positions (Im λ > 0, its conjugate). None if a block has real eigenvalues (nalgebra splits those).
+fn complex_schur(
+    q: &DMatrix<f64>,
+    t: &DMatrix<f64>,
+) -> Option<(DMatrix<C64>, DMatrix<C64>, Vec<(usize, usize)>)> {
+    let n = t.nrows();
+    let mut u = q.map(|x| C64::new(x, 0.0));
+    let mut tc = t.map(|x| C64::new(x, 0.0));
+    let mut pairs = Vec::new();
+    let mut m = n;
+    while m > 1 {
+        m -= 1;
+        let sub = t[(m, m - 1)];
+        if sub == 0.0 {
+            continue;
+        }
+        // The block's eigenvalue with Im > 0, as nalgebra's own formula for the pair.
+        let (a, b, c, d) = (t[(m - 1, m - 1)], t[(m - 1, m)], sub, t[(m, m)]);
+        let half = 0.5 * (a - d);
+        let discr = b * c + half * half;
+        if discr >= 0.0 {
+            // nalgebra splits a block with real eigenvalues before it returns; never left here.
+            return None;
+        }
+        let lambda = C64::new(0.5 * (a + d), (-discr).sqrt());
+        let mu = lambda - C64::new(d, 0.0);
+        let r = (mu.norm_sqr() + sub * sub).sqrt();
+        let (cs, sn) = (mu / r, sub / r);
+        // G = [c̄ s; −s c] from the left on rows m−1, m; Gᴴ = [c −s; s c̄] from the right on columns.
+        for j in m - 1..n {
+            let (x, y) = (tc[(m - 1, j)], tc[(m, j)]);
+            tc[(m - 1, j)] = cs.conj() * x + y * sn;
+            tc[(m, j)] = cs * y - x * sn;
+        }
+        for i in 0..=m {
+            let (x, y) = (tc[(i, m - 1)], tc[(i, m)]);
+            tc[(i, m - 1)] = x * cs + y * sn;
+            tc[(i, m)] = y * cs.conj() - x * sn;
+        }
+        for i in 0..n {
+            let (x, y) = (u[(i, m - 1)], u[(i, m)]);
+            u[(i, m - 1)] = x * cs + y * sn;
+            u[(i, m)] = y * cs.conj() - x * sn;
+        }
+        tc[(m, m - 1)] = C64::new(0.0, 0.0);
+        pairs.push((m - 1, m));
+        m -= 1;
+    }
+    Some((u, tc, pairs))
+}
+
+/// V⁻¹ for a V whose pairs (p, c) are conjugate columns: with V_r = V but the columns p, c replaced by
+/// Re v_p, Im v_p (real), V = V_r J where J is the identity but [[1, 1], [j, −j]] on each pair, so
+/// V⁻¹ = J⁻¹ V_r⁻¹, rows p, c = ½(a_p ∓ j a_c) for the rows a_p, a_c of the real inverse.
+fn inverse_by_pairs(v: &DMatrix<C64>, pairs: &[(usize, usize)]) -> Option<DMatrix<C64>> {
+    let mut vr = v.map(|x| x.re);
+    for &(p, c) in pairs {
+        for i in 0..v.nrows() {
+            vr[(i, c)] = v[(i, p)].im;
+        }
+    }
+    let inv = vr.lu().try_inverse()?;
+    let mut w = inv.map(|x| C64::new(x, 0.0));
+    for &(p, c) in pairs {
+        for j in 0..v.ncols() {
+            let (ap, ac) = (inv[(p, j)], inv[(c, j)]);
+            w[(p, j)] = C64::new(0.5 * ap, -0.5 * ac);
+            w[(c, j)] = C64::new(0.5 * ap, 0.5 * ac);
+        }
+    }
+    Some(w)
 }
 
 /// Eigenvectors of an upper-triangular T by back-substitution; near-equal eigenvalues get a tiny

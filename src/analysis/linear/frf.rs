@@ -160,9 +160,149 @@ impl Frf {
     }
 }
 
-/// Raw responses for one input: sensor accelerations (3 per sensor) then support forces (2 per support),
-/// rows × frequencies, per unit input acceleration.
-type Raw = DMatrix<C64>;
+/// What an FRF evaluation of one linear model needs whatever the frequencies: the split, and for the
+/// modal method the eigen-decomposition with the modal output rows and input weights. Made once, it
+/// serves any number of frequency grids (a ride sweep evaluates one vehicle at many speeds).
+#[derive(Debug, Clone)]
+pub struct FrfPlan {
+    split: Split,
+    rigid_s: DMatrix<f64>,
+    modal: Option<ModalBasis>,
+}
+
+/// The modal superposition's frequency-independent parts, one term per real mode or conjugate pair.
+#[derive(Debug, Clone)]
+struct ModalBasis {
+    /// Per term: its eigenvalue (Im λ > 0 for a pair) and whether it stands for a pair.
+    terms: Vec<(C64, bool)>,
+    /// Output rows (S; F_q; F_q̇)·v of each column of the real GEMM, transposed: one row per GEMM column
+    /// (a real mode: p; a pair: Re p, then Im p), one column per output row.
+    pt: DMatrix<f64>,
+    /// g_e = W B E and g_r = W B M R of each term, per model input (terms × inputs).
+    ge: DMatrix<C64>,
+    gr: DMatrix<C64>,
+}
+
+impl FrfPlan {
+    /// The plan for `lin` with `method` (Auto: modal when the eigenbasis is well conditioned).
+    pub fn new(lin: &LinearModel, method: Method) -> Result<FrfPlan, FrfError> {
+        let eig = if method == Method::Direct {
+            None
+        } else {
+            decompose(lin)
+        };
+        // Modal superposition over the state of `eigen::state_matrix` ([δq; δq̇_a], reduced when series
+        // nodes are massless) with its force map B; an unsymmetric M (acceleration feedback of a
+        // controller) has no B and is solved directly, which is exact too.
+        let input_map = eig.as_ref().and_then(|_| super::eigen::input_matrix(lin));
+        let modal = match (method, eig, input_map) {
+            (Method::Modal, Some(e), Some(b)) => Some((e, b)),
+            (Method::Modal, _, _) => return Err(FrfError::NoModes),
+            (Method::Auto, Some(e), Some(b)) if e.condition < MAX_CONDITION => Some((e, b)),
+            _ => None,
+        };
+        let split = Split::new(lin).ok_or(FrfError::Singular(0.0))?;
+        Ok(FrfPlan {
+            rigid_s: &lin.sensors * &split.r,
+            modal: modal.map(|(e, b)| ModalBasis::new(lin, &e, &b, &split)),
+            split,
+        })
+    }
+
+    /// The method this plan evaluates with.
+    pub fn method(&self) -> Method {
+        if self.modal.is_some() {
+            Method::Modal
+        } else {
+            Method::Direct
+        }
+    }
+
+    /// The FRFs of every quantity of `model` (the model `lin` was made from) for `inputs` at
+    /// `frequencies_hz`.
+    pub fn evaluate(
+        &self,
+        model: &Model,
+        lin: &LinearModel,
+        frequencies_hz: &[f64],
+        inputs: &[usize],
+    ) -> Result<Frf, FrfError> {
+        check_frequencies(frequencies_hz)?;
+        let omegas: Vec<f64> = frequencies_hz
+            .iter()
+            .map(|f| 2.0 * std::f64::consts::PI * f)
+            .collect();
+        let ys: Vec<DMatrix<f64>> = match &self.modal {
+            Some(b) => inputs.iter().map(|&i| b.responses(&omegas, i)).collect(),
+            None => direct(lin, &self.split, &omegas, inputs, frequencies_hz)?,
+        };
+        let quantities = quantities(model);
+        let (ns, nf) = (lin.sensors.nrows(), lin.f_q.nrows());
+        let mut values = Vec::with_capacity(inputs.len() * quantities.len() * omegas.len());
+        for (y, &i) in ys.iter().zip(inputs) {
+            let raw = self.assemble(y, i, &omegas, ns, nf);
+            for q in &quantities {
+                let nw = omegas.len();
+                let col = |k: usize| &raw.as_slice()[k * nw..(k + 1) * nw];
+                match q.kind {
+                    QuantityKind::Transmissibility { sensor, direction } => {
+                        values.extend_from_slice(col(3 * sensor + direction.index()))
+                    }
+                    QuantityKind::ApparentMass { support, direction } => {
+                        values.extend_from_slice(col(ns + 2 * support + direction.index()))
+                    }
+                    QuantityKind::Impedance { support, direction } => values.extend(
+                        col(ns + 2 * support + direction.index())
+                            .iter()
+                            .zip(&omegas)
+                            .map(|(a, w)| a * C64::new(0.0, *w)),
+                    ),
+                }
+            }
+        }
+        Ok(Frf {
+            frequencies_hz: frequencies_hz.to_vec(),
+            inputs: inputs.to_vec(),
+            input_ids: inputs.iter().map(|&i| model.input_id(i)).collect(),
+            quantities,
+            method: self.method(),
+            values,
+        })
+    }
+
+    /// Sensor accelerations and support forces (frequencies × (ns + nf)) from the responses `y`
+    /// (2·frequencies × (ns + 2nf): real parts, then imaginary parts, of S·Y, F_q·Y and F_q̇·Y).
+    fn assemble(&self, y: &DMatrix<f64>, i: usize, omegas: &[f64], ns: usize, nf: usize) -> Raw {
+        let nw = omegas.len();
+        let split = &self.split;
+        let column = |r: usize| y.as_slice()[2 * nw * r..2 * nw * (r + 1)].split_at(nw);
+        let mut raw = Vec::with_capacity(nw * (ns + nf));
+        for r in 0..ns {
+            let ((re, im), rigid) = (column(r), self.rigid_s[(r, i)]);
+            raw.extend(
+                omegas
+                    .iter()
+                    .zip(re.iter().zip(im))
+                    .map(|(&w, (&a, &b))| C64::new(rigid - a * (w * w), -b * (w * w))),
+            );
+        }
+        for r in 0..nf {
+            let ((f_re, f_im), (v_re, v_im)) = (column(ns + r), column(ns + nf + r));
+            let (s0, s1) = (split.s0[(r, i)], split.s1[(r, i)]);
+            // S₀ u + S₁ u̇ + F_q Y + jω F_q̇ Y with u = −1/ω², u̇ = 1/(jω) = −j/ω.
+            raw.extend(
+                omegas
+                    .iter()
+                    .zip(f_re.iter().zip(f_im))
+                    .zip(v_re.iter().zip(v_im))
+                    .map(|((&w, (&fr, &fi)), (&vr, &vi))| {
+                        C64::new(-s0 / (w * w) + fr - w * vi, -s1 / w + fi + w * vr)
+                    }),
+            );
+        }
+        Raw::from_vec(nw, ns + nf, raw)
+    }
+}
 
 /// Computes the FRFs of every quantity for `inputs` at `frequencies_hz`.
 pub fn frequency_response(
@@ -172,77 +312,22 @@ pub fn frequency_response(
     inputs: &[usize],
     method: Method,
 ) -> Result<Frf, FrfError> {
-    if let Some(&f) = frequencies_hz
+    check_frequencies(frequencies_hz)?;
+    FrfPlan::new(lin, method)?.evaluate(model, lin, frequencies_hz, inputs)
+}
+
+fn check_frequencies(frequencies_hz: &[f64]) -> Result<(), FrfError> {
+    match frequencies_hz
         .iter()
         .find(|f| !(f.is_finite() && **f > 0.0))
     {
-        return Err(FrfError::BadFrequency(f));
+        Some(&f) => Err(FrfError::BadFrequency(f)),
+        None => Ok(()),
     }
-    let omegas: Vec<f64> = frequencies_hz
-        .iter()
-        .map(|f| 2.0 * std::f64::consts::PI * f)
-        .collect();
-    let eig = if method == Method::Direct {
-        None
-    } else {
-        decompose(lin)
-    };
-    // Modal superposition over the state of `eigen::state_matrix` ([δq; δq̇_a], reduced when series nodes
-    // are massless) with its force map B; an unsymmetric M (acceleration feedback of a controller) has
-    // no B and is solved directly, which is exact too.
-    let input_map = eig.as_ref().and_then(|_| crate::analysis::linear::eigen::input_matrix(lin));
-    let eig = eig.filter(|_| input_map.is_some());
-    let use_modal = match (method, &eig) {
-        (Method::Modal, Some(_)) => true,
-        (Method::Modal, None) => return Err(FrfError::NoModes),
-        (Method::Auto, Some(e)) => e.condition < MAX_CONDITION,
-        _ => false,
-    };
-    let split = Split::new(lin).ok_or(FrfError::Singular(0.0))?;
-    let raw: Vec<Raw> = match (use_modal, &eig) {
-        (true, Some(e)) => modal(
-            lin,
-            e,
-            input_map.as_ref().expect("filtered above"),
-            &split,
-            &omegas,
-            inputs,
-        ),
-        _ => direct(lin, &split, &omegas, inputs, frequencies_hz)?,
-    };
-    let quantities = quantities(model);
-    let ns3 = 3 * model.sensors.len();
-    let mut values = Vec::with_capacity(inputs.len() * quantities.len() * omegas.len());
-    for r in &raw {
-        for q in &quantities {
-            let row = |k: usize| r.row(k).iter().copied().collect::<Vec<_>>();
-            match q.kind {
-                QuantityKind::Transmissibility { sensor, direction } => {
-                    values.extend(row(3 * sensor + direction.index()))
-                }
-                QuantityKind::ApparentMass { support, direction } => {
-                    values.extend(row(ns3 + 2 * support + direction.index()))
-                }
-                QuantityKind::Impedance { support, direction } => {
-                    let am = row(ns3 + 2 * support + direction.index());
-                    values.extend(am.iter().zip(&omegas).map(|(a, w)| a * C64::new(0.0, *w)));
-                }
-            }
-        }
-    }
-    Ok(Frf {
-        frequencies_hz: frequencies_hz.to_vec(),
-        inputs: inputs.to_vec(),
-        input_ids: inputs.iter().map(|&i| model.input_id(i)).collect(),
-        quantities,
-        method: if use_modal {
-            Method::Modal
-        } else {
-            Method::Direct
-        },
-        values,
-    })
 }
+
+/// Sensor accelerations then support forces per unit input acceleration, frequencies × rows.
+type Raw = DMatrix<C64>;
 
 fn complex(m: &DMatrix<f64>) -> DMatrix<C64> {
     m.map(|x| C64::new(x, 0.0))
@@ -267,6 +352,7 @@ fn complex_product(a_re: &DMatrix<f64>, a_im: &DMatrix<f64>, b: &DMatrix<C64>) -
 ///
 /// When every support moves with the input, E, S₀ and S₁ vanish and nothing scales as 1/ω²: T → 1 and the
 /// apparent masses → their static limits to round-off, instead of through a cancellation of 1/ω² terms.
+#[derive(Debug, Clone)]
 struct Split {
     r: DMatrix<f64>,
     e: DMatrix<f64>,
@@ -286,87 +372,114 @@ impl Split {
     }
 }
 
-/// Modal superposition: Y = V_q η with η_r = (g_e,r/(jω) − g_r,r)/(jω − λ_r), g = W [0; M⁻¹(E, M R)].
-fn modal(
-    lin: &LinearModel,
-    e: &StateEigen,
-    input_map: &DMatrix<f64>,
-    split: &Split,
-    omegas: &[f64],
-    inputs: &[usize],
-) -> Vec<Raw> {
-    let n = lin.ndof();
-    let vq = e.v.rows(0, n).into_owned();
-    let rows_s = complex(&lin.sensors) * &vq;
-    let rows_f = complex(&lin.f_q) * &vq;
-    let rows_v = complex(&lin.f_qd) * &vq;
-    let (ns, nf) = (rows_s.nrows(), rows_f.nrows());
-    let states = e.v.nrows();
-    let mut p = DMatrix::<C64>::zeros(ns + 2 * nf, states);
-    p.rows_mut(0, ns).copy_from(&rows_s);
-    p.rows_mut(ns, nf).copy_from(&rows_f);
-    p.rows_mut(ns + nf, nf).copy_from(&rows_v);
-    let (p_re, p_im) = (p.map(|x| x.re), p.map(|x| x.im));
-    // g = W B (E, M R): with every coordinate massive B = [0; M⁻¹], so W B M R = W_lower R.
-    let wb = &e.w * complex(input_map);
-    let ge_all = &wb * complex(&split.e);
-    let gr_all = &wb * complex(&(&lin.m * &split.r));
-    let rigid_s = &lin.sensors * &split.r;
-    inputs
-        .iter()
-        .map(|&i| {
-            let weights = DMatrix::from_fn(states, omegas.len(), |r, f| {
-                let jw = C64::new(0.0, omegas[f]);
-                (ge_all[(r, i)] / jw - gr_all[(r, i)]) / (jw - e.lambda[r])
-            });
-            let y = complex_product(&p_re, &p_im, &weights);
-            assemble(split, &rigid_s, i, omegas, ns, nf, |row, f| y[(row, f)])
-        })
-        .collect()
-}
-
-/// Sensor accelerations and support forces from S·Y (rows [0, ns)), F_q·Y (next nf) and F_q̇·Y (last nf).
-fn assemble(
-    split: &Split,
-    rigid_s: &DMatrix<f64>,
-    i: usize,
-    omegas: &[f64],
-    ns: usize,
-    nf: usize,
-    y: impl Fn(usize, usize) -> C64,
-) -> Raw {
-    let mut raw = DMatrix::zeros(ns + nf, omegas.len());
-    for (f, &w) in omegas.iter().enumerate() {
-        let jw = C64::new(0.0, w);
-        for r in 0..ns {
-            raw[(r, f)] = rigid_s[(r, i)] - y(r, f) * (w * w);
+impl ModalBasis {
+    fn new(lin: &LinearModel, e: &StateEigen, input_map: &DMatrix<f64>, split: &Split) -> ModalBasis {
+        let n = lin.ndof();
+        // One term per real mode and per pair (its member with Im λ > 0: the other is its exact
+        // conjugate, see `eigen::decompose`).
+        let conjugates: Vec<usize> = e.pairs.iter().map(|p| p.1).collect();
+        let kept: Vec<usize> = (0..e.lambda.len())
+            .filter(|r| !conjugates.contains(r))
+            .collect();
+        let terms: Vec<(C64, bool)> = kept
+            .iter()
+            .map(|&r| (e.lambda[r], e.pairs.iter().any(|p| p.0 == r)))
+            .collect();
+        let rows = output_rows(lin);
+        let vq = e.v.rows(0, n);
+        let columns: usize = terms.iter().map(|t| 1 + t.1 as usize).sum();
+        let mut pt = DMatrix::zeros(columns, rows.nrows());
+        let mut c = 0;
+        for (&r, &(_, pair)) in kept.iter().zip(&terms) {
+            let v = vq.column(r);
+            for i in 0..rows.nrows() {
+                let p: C64 = (0..n).map(|j| v[j] * rows[(i, j)]).sum();
+                pt[(c, i)] = p.re;
+                if pair {
+                    pt[(c + 1, i)] = p.im;
+                }
+            }
+            c += 1 + pair as usize;
         }
-        for r in 0..nf {
-            let static_part = -split.s0[(r, i)] / (w * w) + split.s1[(r, i)] / jw;
-            raw[(ns + r, f)] = static_part + y(ns + r, f) + jw * y(ns + nf + r, f);
+        // g = W B (E, M R): with every coordinate massive B = [0; M⁻¹], so W B M R = W_lower R.
+        let be = input_map * &split.e;
+        let bmr = input_map * (&lin.m * &split.r);
+        let w = DMatrix::from_fn(kept.len(), e.w.ncols(), |k, j| e.w[(kept[k], j)]);
+        let times = |m: &DMatrix<f64>| &w * m.map(|x| C64::new(x, 0.0));
+        ModalBasis {
+            terms,
+            pt,
+            ge: times(&be),
+            gr: times(&bmr),
         }
     }
-    raw
+
+    /// S·Y, F_q·Y and F_q̇·Y for input `i` at `omegas`: 2·frequencies × rows, real parts then imaginary
+    /// parts. Y = V_q η with η_r = (g_e,r/(jω) − g_r,r)/(jω − λ_r); a pair λ, λ̄ with output row p
+    /// contributes p η + p̄ η′ = Re p·(η + η′) + Im p·j(η − η′), one real GEMM for all terms.
+    fn responses(&self, omegas: &[f64], i: usize) -> DMatrix<f64> {
+        let nw = omegas.len();
+        let inv: Vec<f64> = omegas.iter().map(|w| 1.0 / w).collect();
+        // Column-major, one column per GEMM column: every entry is written below.
+        let mut g = Vec::with_capacity(2 * nw * self.pt.nrows());
+        let (mut re, mut im) = (vec![0.0; nw], vec![0.0; nw]);
+        for (k, &(lambda, pair)) in self.terms.iter().enumerate() {
+            let (ge, gr) = (self.ge[(k, i)], self.gr[(k, i)]);
+            resolvent(ge, gr, lambda, omegas, &inv, &mut re, &mut im);
+            if !pair {
+                g.extend_from_slice(&re);
+                g.extend_from_slice(&im);
+                continue;
+            }
+            let (mut re2, mut im2) = (vec![0.0; nw], vec![0.0; nw]);
+            resolvent(ge.conj(), gr.conj(), lambda.conj(), omegas, &inv, &mut re2, &mut im2);
+            // s = η + η′ (real parts, then imaginary parts), then d = j(η − η′).
+            g.extend(re.iter().zip(&re2).map(|(a, b)| a + b));
+            g.extend(im.iter().zip(&im2).map(|(a, b)| a + b));
+            g.extend(im2.iter().zip(&im).map(|(a, b)| a - b));
+            g.extend(re.iter().zip(&re2).map(|(a, b)| a - b));
+        }
+        DMatrix::from_vec(2 * nw, self.pt.nrows(), g) * &self.pt
+    }
 }
 
-/// A complex solve of Z Y = E/(jω) − M R per frequency (see [`Split`]).
+/// η(ω) = (g_e/(jω) − g_r)/(jω − λ) at every ω (`inv` = 1/ω) into its real and imaginary parts,
+/// written out in reals so that it vectorises.
+fn resolvent(
+    ge: C64,
+    gr: C64,
+    lambda: C64,
+    omegas: &[f64],
+    inv: &[f64],
+    re: &mut [f64],
+    im: &mut [f64],
+) {
+    for (((r, i), &w), &iw) in re.iter_mut().zip(im.iter_mut()).zip(omegas).zip(inv) {
+        let (nr, ni) = (ge.im * iw - gr.re, -ge.re * iw - gr.im);
+        let (dr, di) = (-lambda.re, w - lambda.im);
+        let scale = 1.0 / (dr * dr + di * di);
+        *r = (nr * dr + ni * di) * scale;
+        *i = (ni * dr - nr * di) * scale;
+    }
+}
+
+/// A complex solve of Z Y = E/(jω) − M R per frequency (see [`Split`]), in the layout of
+/// [`ModalBasis::responses`].
 fn direct(
     lin: &LinearModel,
     split: &Split,
     omegas: &[f64],
     inputs: &[usize],
     freqs: &[f64],
-) -> Result<Vec<Raw>, FrfError> {
+) -> Result<Vec<DMatrix<f64>>, FrfError> {
     let n = lin.ndof();
-    let ns = lin.sensors.nrows();
-    let nf = lin.f_q.nrows();
     let (mc, cc, kc) = (complex(&lin.m), complex(&lin.c), complex(&lin.k));
-    let (sc, fqc, fvc) = (complex(&lin.sensors), complex(&lin.f_q), complex(&lin.f_qd));
+    let rows = complex(&output_rows(lin));
     let mr = &lin.m * &split.r;
-    let rigid_s = &lin.sensors * &split.r;
-    let mut ys: Vec<DMatrix<C64>> = inputs
+    let nw = omegas.len();
+    let mut ys: Vec<DMatrix<f64>> = inputs
         .iter()
-        .map(|_| DMatrix::zeros(ns + 2 * nf, omegas.len()))
+        .map(|_| DMatrix::zeros(2 * nw, rows.nrows()))
         .collect();
     for (f, &w) in omegas.iter().enumerate() {
         let jw = C64::new(0.0, w);
@@ -375,19 +488,21 @@ fn direct(
         for (k, &i) in inputs.iter().enumerate() {
             let rhs: DVector<C64> = DVector::from_fn(n, |r, _| split.e[(r, i)] / jw - mr[(r, i)]);
             let y = lu.solve(&rhs).ok_or(FrfError::Singular(freqs[f]))?;
-            let (ys_, yf, yv) = (&sc * &y, &fqc * &y, &fvc * &y);
-            for r in 0..ns {
-                ys[k][(r, f)] = ys_[r];
-            }
-            for r in 0..nf {
-                ys[k][(ns + r, f)] = yf[r];
-                ys[k][(ns + nf + r, f)] = yv[r];
+            for (r, v) in (&rows * &y).iter().enumerate() {
+                ys[k][(f, r)] = v.re;
+                ys[k][(nw + f, r)] = v.im;
             }
         }
     }
-    Ok(inputs
-        .iter()
-        .enumerate()
-        .map(|(k, &i)| assemble(split, &rigid_s, i, omegas, ns, nf, |r, f| ys[k][(r, f)]))
-        .collect())
+    Ok(ys)
+}
+
+/// The rows S, F_q and F_q̇ stacked: every output of the FRF is a combination of these times Y.
+fn output_rows(lin: &LinearModel) -> DMatrix<f64> {
+    let (ns, nf) = (lin.sensors.nrows(), lin.f_q.nrows());
+    DMatrix::from_fn(ns + 2 * nf, lin.ndof(), |i, j| match i {
+        i if i < ns => lin.sensors[(i, j)],
+        i if i < ns + nf => lin.f_q[(i - ns, j)],
+        i => lin.f_qd[(i - ns - nf, j)],
+    })
 }

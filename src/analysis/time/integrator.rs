@@ -136,6 +136,45 @@ struct Stepper<'a> {
     u: Vec<f64>,
     ud: Vec<f64>,
     udd: Vec<f64>,
+    /// Reused storage of the step, so that a step allocates nothing.
+    work: Workspace,
+    /// q̈ₙ₋₁ and hₙ₋₁ of the last step taken (None before the first): Newton starts from the linear
+    /// extrapolation of q̈, which leaves less residual for it to remove than q̈ₙ does.
+    previous: Option<(DVector<f64>, f64)>,
+}
+
+/// The vectors a step reuses: the known parts of the update, the iterate, the Newton correction, and
+/// the dual-number state and evaluation of the Jacobian.
+struct Workspace {
+    q_known: DVector<f64>,
+    v_known: DVector<f64>,
+    a_known: DVector<f64>,
+    q: DVector<f64>,
+    v: DVector<f64>,
+    qdd: DVector<f64>,
+    delta: DVector<f64>,
+    contacts: Vec<bool>,
+    dual: [Vec<Dual>; 3],
+    dual_u: [Vec<Dual>; 2],
+    dual_eval: Evaluation<Dual>,
+}
+
+impl Workspace {
+    fn new(n: usize, inputs: usize) -> Self {
+        Workspace {
+            q_known: DVector::zeros(n),
+            v_known: DVector::zeros(n),
+            a_known: DVector::zeros(n),
+            q: DVector::zeros(n),
+            v: DVector::zeros(n),
+            qdd: DVector::zeros(n),
+            delta: DVector::zeros(n),
+            contacts: Vec::new(),
+            dual: std::array::from_fn(|_| vec![Dual::default(); n]),
+            dual_u: std::array::from_fn(|_| vec![Dual::default(); inputs]),
+            dual_eval: Evaluation::default(),
+        }
+    }
 }
 
 /// Integrates `sys` from its static equilibrium at rest under the input motion `input`.
@@ -187,6 +226,8 @@ pub fn simulate_streaming(
         u: vec![0.0; m],
         ud: vec![0.0; m],
         udd: vec![0.0; m],
+        work: Workspace::new(n, m),
+        previous: None,
     };
     st.initial_acceleration()?;
     let steps = (opts.duration / opts.dt).round() as usize;
@@ -315,6 +356,24 @@ impl Stepper<'_> {
         DVector::from_column_slice(&self.eval.residual)
     }
 
+    /// Evaluates at the workspace's iterate (q, q̇, q̈); the residual is left in `self.eval`.
+    fn evaluate_iterate(&mut self) {
+        let c = Coordinates {
+            q: self.work.q.as_slice(),
+            qd: self.work.v.as_slice(),
+            qdd: self.work.qdd.as_slice(),
+        };
+        self.sys.evaluate(
+            c,
+            InputMotion {
+                u: &self.u,
+                ud: &self.ud,
+            },
+            self.opts.contact,
+            &mut self.eval,
+        );
+    }
+
     fn inputs_at(&mut self, t: f64) {
         (self.input)(t, &mut self.u, &mut self.ud, &mut self.udd);
     }
@@ -400,13 +459,65 @@ impl Stepper<'_> {
     }
 
     fn contact_state(&self) -> Vec<bool> {
-        self.sys
-            .model
-            .couplings
-            .iter()
-            .zip(&self.eval.couplings)
-            .map(|(c, s)| !c.unilateral || s.normal_force < 0.0)
-            .collect()
+        let mut out = Vec::new();
+        self.contact_state_into(&mut out);
+        out
+    }
+
+    /// Which couplings carry load (every bilateral one; a unilateral one while pressed).
+    fn contact_state_into(&self, out: &mut Vec<bool>) {
+        out.clear();
+        out.extend(
+            self.sys
+                .model
+                .couplings
+                .iter()
+                .zip(&self.eval.couplings)
+                .map(|(c, s)| !c.unilateral || s.normal_force < 0.0),
+        );
+    }
+
+    /// The Newton matrix M + b_v C + b_q K at the iterate, one column per dual evaluation: seeding
+    /// q̈_j with 1, q̇_j with b_v and q_j with b_q gives its column j directly.
+    fn iteration_matrix(&mut self, bv: f64, bq: f64) -> DMatrix<f64> {
+        let w = &mut self.work;
+        let n = w.qdd.len();
+        for (d, x) in w.dual.iter_mut().zip([&w.q, &w.v, &w.qdd]) {
+            for (di, &xi) in d.iter_mut().zip(x.iter()) {
+                *di = Dual::new(xi, 0.0);
+            }
+        }
+        for (d, x) in w.dual_u.iter_mut().zip([&self.u, &self.ud]) {
+            for (di, &xi) in d.iter_mut().zip(x.iter()) {
+                *di = Dual::new(xi, 0.0);
+            }
+        }
+        let mut jac = DMatrix::zeros(n, n);
+        for j in 0..n {
+            w.dual[0][j].du = bq;
+            w.dual[1][j].du = bv;
+            w.dual[2][j].du = 1.0;
+            self.sys.evaluate(
+                Coordinates {
+                    q: &w.dual[0],
+                    qd: &w.dual[1],
+                    qdd: &w.dual[2],
+                },
+                InputMotion {
+                    u: &w.dual_u[0],
+                    ud: &w.dual_u[1],
+                },
+                self.opts.contact,
+                &mut w.dual_eval,
+            );
+            for (i, r) in w.dual_eval.residual.iter().enumerate() {
+                jac[(i, j)] = r.du;
+            }
+            for d in &mut w.dual {
+                d[j].du = 0.0;
+            }
+        }
+        jac
     }
 
     /// A step to time t of length h; when Newton does not converge (typically a contact that opens and
@@ -432,28 +543,41 @@ impl Stepper<'_> {
         let c = self.c;
         self.inputs_at(t);
         // Parts of qₙ₊₁, vₙ₊₁ and aₙ₊₁ known from step n; q̈ₙ₊₁ enters with these gains.
-        let a_known = (&self.qdd * c.alpha_f - &self.a * c.alpha_m) / (1.0 - c.alpha_m);
         let a_gain = (1.0 - c.alpha_f) / (1.0 - c.alpha_m);
-        let q_known = &self.q
-            + &self.v * h
-            + &self.a * (h * h * (0.5 - c.beta))
-            + &a_known * (h * h * c.beta);
-        let v_known = &self.v + &self.a * (h * (1.0 - c.gamma)) + &a_known * (h * c.gamma);
         let (bq, bv) = (h * h * c.beta * a_gain, h * c.gamma * a_gain);
-        let mut qdd = self.qdd.clone();
+        let w = &mut self.work;
+        for i in 0..self.q.len() {
+            let a_known = (self.qdd[i] * c.alpha_f - self.a[i] * c.alpha_m) / (1.0 - c.alpha_m);
+            w.a_known[i] = a_known;
+            w.q_known[i] = self.q[i]
+                + self.v[i] * h
+                + self.a[i] * (h * h * (0.5 - c.beta))
+                + a_known * (h * h * c.beta);
+            w.v_known[i] =
+                self.v[i] + self.a[i] * (h * (1.0 - c.gamma)) + a_known * (h * c.gamma);
+        }
+        w.qdd.copy_from(&self.qdd);
+        if let Some((prev, h_prev)) = &self.previous {
+            let slope = h / h_prev;
+            w.qdd.zip_apply(prev, |x, p| *x += (*x - p) * slope);
+        }
         let tol = self.opts.tolerance * self.weight();
         let mut last = f64::INFINITY;
         for iter in 0..self.opts.max_iterations {
-            let q = &q_known + &qdd * bq;
-            let v = &v_known + &qdd * bv;
-            let r = self.residual(&q, &v, &qdd);
-            let norm = r.amax();
-            if !norm.is_finite() {
+            let w = &mut self.work;
+            w.q.zip_zip_apply(&w.q_known, &w.qdd, |q, k, a| *q = k + a * bq);
+            w.v.zip_zip_apply(&w.v_known, &w.qdd, |v, k, a| *v = k + a * bv);
+            self.evaluate_iterate();
+            let residual = &self.eval.residual;
+            if !residual.iter().all(|r| r.is_finite()) {
                 return Err(SimulationError::NonFinite(t));
             }
-            let contacts = self.contact_state();
+            let norm = residual.iter().fold(0.0_f64, |m, r| m.max(r.abs()));
+            let mut contacts = std::mem::take(&mut self.work.contacts);
+            self.contact_state_into(&mut contacts);
             let switched = contacts != self.contacts;
-            self.contacts = contacts;
+            std::mem::swap(&mut self.contacts, &mut contacts);
+            self.work.contacts = contacts;
             if norm <= tol && iter > 0 {
                 break;
             }
@@ -464,27 +588,30 @@ impl Stepper<'_> {
                 || self.since_refresh >= REFRESH_EVERY
                 || self.lu_h != h
             {
-                let (m, cm, k) = self.jacobians(&q, &v, &qdd);
-                self.lu = Some((m + cm * bv + k * bq).lu());
+                self.lu = Some(self.iteration_matrix(bv, bq).lu());
                 self.lu_h = h;
                 self.since_refresh = 0;
             }
-            let delta = self
-                .lu
-                .as_ref()
-                .and_then(|lu| lu.solve(&r))
-                .ok_or(SimulationError::NonFinite(t))?;
-            qdd -= delta;
+            let w = &mut self.work;
+            w.delta.copy_from_slice(&self.eval.residual);
+            if !self.lu.as_ref().is_some_and(|lu| lu.solve_mut(&mut w.delta)) {
+                return Err(SimulationError::NonFinite(t));
+            }
+            w.qdd -= &w.delta;
             last = norm;
             if iter + 1 == self.opts.max_iterations {
                 return Err(SimulationError::NotConverged { t, residual: norm });
             }
         }
         self.since_refresh += 1;
-        self.a = &a_known + &qdd * a_gain;
-        self.q = &q_known + &qdd * bq;
-        self.v = &v_known + &qdd * bv;
-        self.qdd = qdd;
+        let w = &self.work;
+        self.a.zip_zip_apply(&w.a_known, &w.qdd, |a, k, x| *a = k + x * a_gain);
+        self.q.copy_from(&w.q);
+        self.v.copy_from(&w.v);
+        let (prev, h_prev) = self.previous.get_or_insert_with(|| (self.qdd.clone(), h));
+        std::mem::swap(prev, &mut self.qdd);
+        *h_prev = h;
+        self.qdd.copy_from(&w.qdd);
         Ok(())
     }
 
