@@ -6,7 +6,8 @@
 # integration test `recordings::` compares.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo build --release --bin seatdyn
+# The test build's feature set: `--bin` alone resolves features differently and rebuilds rerun's tree.
+cargo build --release --all-targets
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 while read -r name args; do

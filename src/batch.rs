@@ -1,3 +1,6 @@
+//! What a batch or sweep is (its plan, its `--vary` perturbations) and how it is cut into shards; validation
+//! batches and ride sweeps share it, and `merge` checks shards against it.
+//!
 //! Batches: what a batch or a sweep is (its plan) and how it is cut into shards for a cluster's array job.
 //! Validation batches (`validate --variants`) and ride sweeps (`ride --road A,B --speed ...`) share these,
 //! and `seatdyn merge` checks with them that shards belong together. Nothing here computes anything.

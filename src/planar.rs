@@ -1,3 +1,7 @@
+//! The sagittal plane: the scalar trait `Real` (f64 or a dual number, so every law is written once and
+//! linearised exactly), 2-vectors, the pitch rotation and planar poses. Nothing physical happens here;
+//! everything else computes in these types.
+//!
 //! The sagittal plane: the scalar the mechanics is written against, the pitch rotation, planar poses, and
 //! how a planar vector names its components. The lowest layer of the crate: it imports nothing from it.
 //!

@@ -1,3 +1,8 @@
+//! What is computed from a system, by concept: `linear/` (the linearisation, the state matrix and its
+//! eigendecomposition, FRFs direct and modal, modes, the stability check, frequency grids, controller
+//! tuning), `time/` (the implicit generalised-α integrator, trajectories, the run monitor, the rapier3d
+//! cross-check), `estimation/` (spectra, H1 FRFs and coherence measured from time records).
+//!
 //! Analyses of a model, by what they compute: [`linear`] (linearisation about the static equilibrium,
 //! eigenvalues, FRFs, modes, stability, frequency grids, controller tuning), [`time`] (the implicit
 //! integrator, its trajectories, the monitor, the rapier cross-check) and [`estimation`] (spectra, H1 and

@@ -1,3 +1,5 @@
+//! The thin shell: arguments, progress, rendering errors. No physics.
+//!
 //! The command-line shell: each subcommand parses its arguments and calls the library.
 
 /// `println!` that returns an error instead of panicking when stdout is a closed pipe or a full device;

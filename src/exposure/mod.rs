@@ -1,3 +1,6 @@
+//! ISO 2631-1 on a record: weightings, weighted r.m.s., VDV, MTVV, A(8), comfort and health zones, third
+//! octaves.
+//!
 //! Exposure: the ISO 2631-1 / ISO 8041 evaluation of whole-body vibration that a person receives, from a
 //! measured or simulated record or from an FRF: frequency weightings (analytic and digital), the
 //! metrics of a weighted signal (a_w, running r.m.s., MTVV, VDV, eVDV, crest factor, MSDV), vector sums and daily

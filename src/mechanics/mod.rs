@@ -1,5 +1,11 @@
-//! Mechanics of the planar tree: kinematics, the equations of motion (as an exactly differentiable
-//! residual), spring preloads and static equilibrium.
+//! The equations of motion as one residual generic over the scalar (`forces.rs`), with the spring laws beside
+//! it (`spring_law.rs`) and the other force elements behind one interface (`evaluation.rs`: `ForceElement`;
+//! the actuators' law in `actuator_law.rs`), the exact tangent by dual numbers (`dual.rs`, `tangent.rs`), the
+//! static equilibrium and its preload distribution (`equilibrium.rs`), energy (`energy.rs`). `System`
+//! (`system.rs`) is a model with its equilibrium: the state every analysis starts from.
+//!
+//! The tree's geometry (forward kinematics) is the model's, in [`crate::model::kinematics`]; this room
+//! adds forces, motion and equilibrium.
 
 pub mod actuator_law;
 pub mod dual;

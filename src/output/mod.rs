@@ -1,3 +1,6 @@
+//! Everything written: CSV and JSON tables, SVG plots, reports, Rerun recordings, MJCF export, batch shard
+//! files; atomic writes (`atomic.rs`) and the input guard (`guard.rs`).
+//!
 //! Outputs: everything the library writes — CSV/JSON tables, SVG plots (plotters), the validation report,
 //! fitted postures, Rerun recordings, MJCF — always atomically. The rooms below compute; this one writes.
 

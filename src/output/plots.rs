@@ -599,42 +599,9 @@ pub fn curve_figure(comparisons: &[&CurveComparison]) -> Option<Figure> {
     let mut magnitude = Vec::new();
     let mut phase = Vec::new();
     for (k, (posture, m, scaled)) in models.iter().enumerate() {
-        let mag: Vec<f64> = m.values.iter().map(|z| z.norm()).collect();
-        let top = m
-            .frequencies_hz
-            .iter()
-            .zip(&mag)
-            .filter(|(f, _)| (FREQ_RANGE.0..=FREQ_RANGE.1).contains(*f))
-            .fold(0.0, |a: f64, (_, &v)| a.max(v));
-        let name = if top > cap {
-            let digits = if top >= 100.0 {
-                0
-            } else if top >= 10.0 {
-                1
-            } else {
-                2
-            };
-            format!("model ({posture}), up to {top:.digits$} {u}: above the axis")
-        } else {
-            format!("model ({posture})")
-        };
-        let scaled_series = scaled.map(|s| {
-            Series::new(
-                format!(
-                    "model ({posture}) x {:.1}/{:.1} kg (subjects'/model's mass)",
-                    s.body_mass_kg, s.model_mass_kg
-                ),
-                &m.frequencies_hz,
-                mag.iter().map(|v| v * s.factor).collect(),
-                Style::Dashed,
-            )
-            .with_colour(k)
-        });
-        magnitude.push(Series::new(&name, &m.frequencies_hz, mag, Style::Line).with_colour(k));
-        magnitude.extend(scaled_series);
-        let ph = unwrapped_phase_deg(&m.values);
-        let name = format!("model ({posture})");
-        phase.push(Series::new(&name, &m.frequencies_hz, ph, Style::Line).with_colour(k));
+        let (mag, ph) = model_series(k, posture, m, *scaled, cap, &u);
+        magnitude.extend(mag);
+        phase.push(ph);
     }
     let data_colour = models.len();
     magnitude.push(
@@ -680,6 +647,56 @@ pub fn curve_figure(comparisons: &[&CurveComparison]) -> Option<Figure> {
         },
         panels,
     })
+}
+
+/// One model's magnitude series (with its mass-scaled twin, dashed) and phase series, in colour `k`.
+/// A model whose magnitude tops `cap` says in its legend how high it goes.
+fn model_series(
+    k: usize,
+    posture: &str,
+    m: &ModelCurve,
+    scaled: Option<&MassScaled>,
+    cap: f64,
+    u: &str,
+) -> (Vec<Series>, Series) {
+    let mag: Vec<f64> = m.values.iter().map(|z| z.norm()).collect();
+    let top = m
+        .frequencies_hz
+        .iter()
+        .zip(&mag)
+        .filter(|(f, _)| (FREQ_RANGE.0..=FREQ_RANGE.1).contains(*f))
+        .fold(0.0, |a: f64, (_, &v)| a.max(v));
+    let name = if top > cap {
+        let digits = if top >= 100.0 {
+            0
+        } else if top >= 10.0 {
+            1
+        } else {
+            2
+        };
+        format!("model ({posture}), up to {top:.digits$} {u}: above the axis")
+    } else {
+        format!("model ({posture})")
+    };
+    let scaled_series = scaled.map(|s| {
+        Series::new(
+            format!(
+                "model ({posture}) x {:.1}/{:.1} kg (subjects'/model's mass)",
+                s.body_mass_kg, s.model_mass_kg
+            ),
+            &m.frequencies_hz,
+            mag.iter().map(|v| v * s.factor).collect(),
+            Style::Dashed,
+        )
+        .with_colour(k)
+    });
+    let mut magnitude =
+        vec![Series::new(&name, &m.frequencies_hz, mag, Style::Line).with_colour(k)];
+    magnitude.extend(scaled_series);
+    let ph = unwrapped_phase_deg(&m.values);
+    let name = format!("model ({posture})");
+    let phase = Series::new(&name, &m.frequencies_hz, ph, Style::Line).with_colour(k);
+    (magnitude, phase)
 }
 
 /// The posture comparison (`seatdyn compare --plot`): |AM_seat_pan_z| over |T_head_z| of every posture.

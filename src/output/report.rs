@@ -501,6 +501,18 @@ fn write_index_html(
     let mut page = Page::new("seatdyn validate");
     page.heading(1, "top", "seatdyn validate");
     let failed: Vec<&CheckResult> = results.iter().filter(|r| status(r) == "FAILED").collect();
+    summary_and_nav(&mut page, results, &failed);
+    failed_section(&mut page, &failed, rows, posture_plots, curve_plots);
+    datasets_section(&mut page, rows, curve_plots);
+    postures_section(&mut page, results, posture_plots);
+    page.heading(2, "all-checks", "All checks");
+    let all: Vec<Vec<Cell>> = results.iter().map(check_cells).collect();
+    page.table(&CHECK_HEADER, &all);
+    w.write_all(page.finish().as_bytes())
+}
+
+/// The one-line verdict (what failed, where), the page's links and what its plots show.
+fn summary_and_nav(page: &mut Page, results: &[CheckResult], failed: &[&CheckResult]) {
     let na = results.iter().filter(|r| !r.applicable).count();
     let summary = if failed.is_empty() {
         format!(
@@ -545,7 +557,16 @@ fn write_index_html(
          repository. Plots show the model's curve, the target band of a resonance check (dashed bracket) \
          and a dataset's points with its range band.",
     );
+}
 
+/// Each failed check with its row and its plots, first on the page: what a reviewer opens it for.
+fn failed_section(
+    page: &mut Page,
+    failed: &[&CheckResult],
+    rows: &[CurveRow],
+    posture_plots: &[(String, Vec<Plotted>)],
+    curve_plots: &[(String, Plotted)],
+) {
     page.heading(2, "failed", "What failed and why");
     if failed.is_empty() {
         page.paragraph("Nothing: every applicable check passed.");
@@ -563,7 +584,10 @@ fn write_index_html(
         }
         page.raw("</div>");
     }
+}
 
+/// The curve datasets' table, then each dataset's source and plot once.
+fn datasets_section(page: &mut Page, rows: &[CurveRow], curve_plots: &[(String, Plotted)]) {
     page.heading(2, "datasets", "Datasets against their range bands");
     if rows.is_empty() {
         page.paragraph("No dataset was given (--dataset).");
@@ -592,7 +616,14 @@ fn write_index_html(
             page.svg(&p.svg, &p.file);
         }
     }
+}
 
+/// Every posture's own checks and plots.
+fn postures_section(
+    page: &mut Page,
+    results: &[CheckResult],
+    posture_plots: &[(String, Vec<Plotted>)],
+) {
     page.heading(2, "postures", "Every posture");
     for (name, figs) in posture_plots {
         page.heading(3, &format!("posture-{}", anchor(name)), name);
@@ -609,11 +640,6 @@ fn write_index_html(
             page.svg(&p.svg, &p.file);
         }
     }
-
-    page.heading(2, "all-checks", "All checks");
-    let all: Vec<Vec<Cell>> = results.iter().map(check_cells).collect();
-    page.table(&CHECK_HEADER, &all);
-    w.write_all(page.finish().as_bytes())
 }
 
 fn curve_cells(r: &CurveRow) -> Vec<Cell> {

@@ -1,3 +1,6 @@
+//! A vehicle driven over a road (`road/`: ISO 8608 and profiles), spectrally or in time, every sensor judged
+//! by ISO 2631-1.
+//!
 //! Ride: a vehicle (with or without a seat and an occupant) driven over a road at a speed, every sensor
 //! judged the ISO 2631-1 way. Two methods on the same model:
 //!

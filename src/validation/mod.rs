@@ -1,3 +1,6 @@
+//! Models compared with published biodynamic data: targets, datasets, checks, posture comparison, Monte Carlo
+//! sensitivity, the fit.
+//!
 //! Validation: how well a body model reproduces published biodynamic data, and what its parameters do.
 //!
 //! The checks of `data/biodynamics/targets.yaml` on one posture and across postures ([`checks`]), measured

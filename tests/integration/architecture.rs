@@ -5,6 +5,7 @@
 //! child module's path is an import of the file that defines the item, re-exports followed to it.
 
 use std::collections::{BTreeMap, BTreeSet};
+use std::fs;
 use std::path::{Path, PathBuf};
 
 /// The rooms, lowest first: a file may import only from its own room or a lower one. Rooms on one rank
@@ -29,11 +30,6 @@ const MAX_FUNCTION_LINES: usize = 100;
 /// split; remove a row when its function is). (file, function, lines.)
 const NOT_YET_SPLIT: &[(&str, &str, usize)] = &[
     ("src/cli/ride.rs", "run", 130),
-    ("src/model/build/connections.rs", "couplings", 105),
-    ("src/model/build/entry.rs", "build", 111),
-    ("src/model/build/tree.rs", "bodies", 106),
-    ("src/output/plots.rs", "curve_figure", 115),
-    ("src/output/report.rs", "write_index_html", 122),
     ("src/output/variants.rs", "gather", 103),
     ("src/ride/time.rs", "ride", 125),
     ("src/validation/datasets.rs", "parse_sidecar", 120),
@@ -547,4 +543,53 @@ fn functions_are_short() {
         "functions over {MAX_FUNCTION_LINES} lines:\n{}",
         long.join("\n")
     );
+}
+
+/// The first `//!` paragraph of a file, whitespace collapsed.
+fn opening_paragraph(text: &str) -> String {
+    let lines: Vec<&str> = text
+        .lines()
+        .map_while(|l| l.strip_prefix("//!"))
+        .map(str::trim)
+        .take_while(|l| !l.is_empty())
+        .collect();
+    lines.join(" ")
+}
+
+#[test]
+fn each_room_opens_with_its_paragraph_of_the_architecture() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let doc = fs::read_to_string(root.join("docs/architecture.md")).expect("docs/architecture.md");
+    let mut rooms = 0;
+    let mut differ = Vec::new();
+    for para in doc.split("\n\n") {
+        // `**room** (`src/room/` ...). The statement.`
+        let Some(rest) = para.strip_prefix("**") else {
+            continue;
+        };
+        let Some((_, after)) = rest.split_once("** (`") else {
+            continue;
+        };
+        let Some((path, statement)) = after.split_once('`') else {
+            continue;
+        };
+        let Some((_, statement)) = statement.split_once("). ") else {
+            continue;
+        };
+        let file = if path.ends_with('/') {
+            root.join(path).join("mod.rs")
+        } else {
+            root.join(path)
+        };
+        let text = fs::read_to_string(&file).unwrap_or_default();
+        let want = statement.split_whitespace().collect::<Vec<_>>().join(" ");
+        if opening_paragraph(&text) != want {
+            differ.push(format!(
+                "{path}: its first `//!` paragraph should read\n  {want}"
+            ));
+        }
+        rooms += 1;
+    }
+    assert!(rooms >= 11, "docs/architecture.md describes {rooms} rooms");
+    assert!(differ.is_empty(), "{}", differ.join("\n"));
 }

@@ -333,15 +333,6 @@ fn complex(m: &DMatrix<f64>) -> DMatrix<C64> {
     m.map(|x| C64::new(x, 0.0))
 }
 
-/// Complex product through four real products (nalgebra's real GEMM is blocked and vectorised).
-fn complex_product(a_re: &DMatrix<f64>, a_im: &DMatrix<f64>, b: &DMatrix<C64>) -> DMatrix<C64> {
-    let b_re = b.map(|x| x.re);
-    let b_im = b.map(|x| x.im);
-    let re = a_re * &b_re - a_im * &b_im;
-    let im = a_re * &b_im + a_im * &b_re;
-    re.zip_map(&im, C64::new)
-}
-
 /// The response split into rigid following and relative motion, which keeps low frequencies exact.
 ///
 /// Per unit input acceleration the input displacement is u = −1/ω² and its velocity u̇ = 1/(jω). Writing

@@ -116,12 +116,20 @@ impl Coefficients {
     }
 }
 
-/// The integrator's state between steps.
+/// A run: the system it steps and how (borrowed, never changed), and everything the run changes in one
+/// [`RunData`], as MuJoCo keeps mjModel apart from mjData.
 struct Stepper<'a> {
     sys: &'a System,
     input: InputFn<'a>,
     opts: SimulationOptions,
     c: Coefficients,
+    d: RunData,
+}
+
+/// Everything a run changes between and within steps: the state (q, q̇, q̈ and the method's auxiliary
+/// acceleration), the inputs at the current time, the last evaluation, the factorised Newton matrix with
+/// when it was made, and the step's scratch.
+struct RunData {
     q: DVector<f64>,
     v: DVector<f64>,
     /// True acceleration q̈.
@@ -138,7 +146,7 @@ struct Stepper<'a> {
     ud: Vec<f64>,
     udd: Vec<f64>,
     /// Reused storage of the step, so that a step allocates nothing.
-    work: Workspace,
+    scratch: Scratch,
     /// q̈ₙ₋₁ and hₙ₋₁ of the last step taken (None before the first): Newton starts from the linear
     /// extrapolation of q̈, which leaves less residual for it to remove than q̈ₙ does.
     previous: Option<(DVector<f64>, f64)>,
@@ -146,7 +154,7 @@ struct Stepper<'a> {
 
 /// The vectors a step reuses: the known parts of the update, the iterate, the Newton correction, and
 /// the dual-number state and evaluation of the Jacobian.
-struct Workspace {
+struct Scratch {
     q_known: DVector<f64>,
     v_known: DVector<f64>,
     a_known: DVector<f64>,
@@ -160,9 +168,9 @@ struct Workspace {
     dual_eval: Evaluation<Dual>,
 }
 
-impl Workspace {
+impl Scratch {
     fn new(n: usize, inputs: usize) -> Self {
-        Workspace {
+        Scratch {
             q_known: DVector::zeros(n),
             v_known: DVector::zeros(n),
             a_known: DVector::zeros(n),
@@ -244,20 +252,22 @@ pub fn simulate_streaming(
         input,
         opts: *opts,
         c: Coefficients::new(opts.rho_inf),
-        q: DVector::from_column_slice(&sys.equilibrium),
-        v: DVector::zeros(n),
-        qdd: DVector::zeros(n),
-        a: DVector::zeros(n),
-        lu: None,
-        lu_h: 0.0,
-        since_refresh: 0,
-        contacts: Vec::new(),
-        eval: Evaluation::default(),
-        u: vec![0.0; m],
-        ud: vec![0.0; m],
-        udd: vec![0.0; m],
-        work: Workspace::new(n, m),
-        previous: None,
+        d: RunData {
+            q: DVector::from_column_slice(&sys.equilibrium),
+            v: DVector::zeros(n),
+            qdd: DVector::zeros(n),
+            a: DVector::zeros(n),
+            lu: None,
+            lu_h: 0.0,
+            since_refresh: 0,
+            contacts: Vec::new(),
+            eval: Evaluation::default(),
+            u: vec![0.0; m],
+            ud: vec![0.0; m],
+            udd: vec![0.0; m],
+            scratch: Scratch::new(n, m),
+            previous: None,
+        },
     };
     st.initial_acceleration()?;
     let steps = (opts.duration / opts.dt).round() as usize;
@@ -316,12 +326,17 @@ fn adaptive(
                 });
             }
             let h_try = h.min(t_out - t);
-            let saved = (st.q.clone(), st.v.clone(), st.qdd.clone(), st.a.clone());
+            let saved = (
+                st.d.q.clone(),
+                st.d.v.clone(),
+                st.d.qdd.clone(),
+                st.d.a.clone(),
+            );
             st.advance(t + h_try, h_try)?;
             let err =
-                (&st.qdd - &saved.2).amax() * h_try * h_try * (c.beta - 1.0 / 6.0).abs() / tol;
+                (&st.d.qdd - &saved.2).amax() * h_try * h_try * (c.beta - 1.0 / 6.0).abs() / tol;
             if err > 1.0 && h_try > MIN_STEP_FRACTION * dt_out {
-                (st.q, st.v, st.qdd, st.a) = saved;
+                (st.d.q, st.d.v, st.d.qdd, st.d.a) = saved;
                 h = h_try * (0.9 * err.powf(-1.0 / 3.0)).max(0.2);
                 continue;
             }
@@ -367,7 +382,7 @@ impl Stepper<'_> {
         (self.sys.model.total_mass() * self.sys.model.gravity).max(1.0)
     }
 
-    /// Residual at (q, v, qdd) with the inputs of the last `inputs_at` call; updates `self.eval`.
+    /// Residual at (q, v, qdd) with the inputs of the last `inputs_at` call; updates `self.d.eval`.
     fn residual(&mut self, q: &DVector<f64>, v: &DVector<f64>, qdd: &DVector<f64>) -> DVector<f64> {
         let c = Coordinates {
             q: q.as_slice(),
@@ -377,41 +392,41 @@ impl Stepper<'_> {
         self.sys.evaluate(
             c,
             InputMotion {
-                u: &self.u,
-                ud: &self.ud,
+                u: &self.d.u,
+                ud: &self.d.ud,
             },
             self.opts.contact,
-            &mut self.eval,
+            &mut self.d.eval,
         );
-        DVector::from_column_slice(&self.eval.residual)
+        DVector::from_column_slice(&self.d.eval.residual)
     }
 
-    /// Evaluates at the workspace's iterate (q, q̇, q̈); the residual is left in `self.eval`.
+    /// Evaluates at the workspace's iterate (q, q̇, q̈); the residual is left in `self.d.eval`.
     fn evaluate_iterate(&mut self) {
         let c = Coordinates {
-            q: self.work.q.as_slice(),
-            qd: self.work.v.as_slice(),
-            qdd: self.work.qdd.as_slice(),
+            q: self.d.scratch.q.as_slice(),
+            qd: self.d.scratch.v.as_slice(),
+            qdd: self.d.scratch.qdd.as_slice(),
         };
         self.sys.evaluate(
             c,
             InputMotion {
-                u: &self.u,
-                ud: &self.ud,
+                u: &self.d.u,
+                ud: &self.d.ud,
             },
             self.opts.contact,
-            &mut self.eval,
+            &mut self.d.eval,
         );
     }
 
     fn inputs_at(&mut self, t: f64) {
-        (self.input)(t, &mut self.u, &mut self.ud, &mut self.udd);
+        (self.input)(t, &mut self.d.u, &mut self.d.ud, &mut self.d.udd);
     }
 
     /// q̈ at t = 0 from the equations at rest (zero when the inputs start at rest in equilibrium).
     fn initial_acceleration(&mut self) -> Result<(), SimulationError> {
         self.inputs_at(0.0);
-        let (q, v) = (self.q.clone(), self.v.clone());
+        let (q, v) = (self.d.q.clone(), self.d.v.clone());
         let zero = DVector::zeros(q.len());
         let r0 = self.residual(&q, &v, &zero);
         let (m, c, _) = self.jacobians(&q, &v, &zero);
@@ -426,10 +441,10 @@ impl Stepper<'_> {
             let rb = DVector::from_fn(nodes.len(), |i, _| -r0[nodes[i]]);
             let rate = cbb.lu().solve(&rb).ok_or(SimulationError::NonFinite(0.0))?;
             for (k, &i) in nodes.iter().enumerate() {
-                self.v[i] += rate[k];
+                self.d.v[i] += rate[k];
             }
         }
-        let (q, v) = (self.q.clone(), self.v.clone());
+        let (q, v) = (self.d.q.clone(), self.d.v.clone());
         let r0 = self.residual(&q, &v, &zero);
         let bodies: Vec<usize> = (0..q.len()).filter(|i| !nodes.contains(i)).collect();
         let maa = DMatrix::from_fn(bodies.len(), bodies.len(), |i, j| m[(bodies[i], bodies[j])]);
@@ -438,9 +453,9 @@ impl Stepper<'_> {
         for (k, &i) in bodies.iter().enumerate() {
             qdd[i] = qa[k];
         }
-        self.qdd = qdd.clone();
-        self.a = qdd;
-        self.contacts = self.contact_state();
+        self.d.qdd = qdd.clone();
+        self.d.a = qdd;
+        self.d.contacts = self.contact_state();
         Ok(())
     }
 
@@ -457,8 +472,8 @@ impl Stepper<'_> {
             DMatrix::zeros(n, n),
             DMatrix::zeros(n, n),
         ];
-        let u: Vec<Dual> = self.u.iter().map(|&x| Dual::new(x, 0.0)).collect();
-        let ud: Vec<Dual> = self.ud.iter().map(|&x| Dual::new(x, 0.0)).collect();
+        let u: Vec<Dual> = self.d.u.iter().map(|&x| Dual::new(x, 0.0)).collect();
+        let ud: Vec<Dual> = self.d.ud.iter().map(|&x| Dual::new(x, 0.0)).collect();
         let mut out = Evaluation::default();
         for (which, mat) in mats.iter_mut().enumerate() {
             for j in 0..n {
@@ -502,7 +517,7 @@ impl Stepper<'_> {
                 .model
                 .couplings
                 .iter()
-                .zip(&self.eval.couplings)
+                .zip(&self.d.eval.couplings)
                 .map(|(c, s)| !c.unilateral || s.normal_force < 0.0),
         );
     }
@@ -510,14 +525,14 @@ impl Stepper<'_> {
     /// The Newton matrix M + b_v C + b_q K at the iterate, one column per dual evaluation: seeding
     /// q̈_j with 1, q̇_j with b_v and q_j with b_q gives its column j directly.
     fn iteration_matrix(&mut self, bv: f64, bq: f64) -> DMatrix<f64> {
-        let w = &mut self.work;
+        let w = &mut self.d.scratch;
         let n = w.qdd.len();
         for (d, x) in w.dual.iter_mut().zip([&w.q, &w.v, &w.qdd]) {
             for (di, &xi) in d.iter_mut().zip(x.iter()) {
                 *di = Dual::new(xi, 0.0);
             }
         }
-        for (d, x) in w.dual_u.iter_mut().zip([&self.u, &self.ud]) {
+        for (d, x) in w.dual_u.iter_mut().zip([&self.d.u, &self.d.ud]) {
             for (di, &xi) in d.iter_mut().zip(x.iter()) {
                 *di = Dual::new(xi, 0.0);
             }
@@ -560,7 +575,7 @@ impl Stepper<'_> {
     fn advance_split(&mut self, t: f64, h: f64, depth: u32) -> Result<(), SimulationError> {
         match self.step(t, h) {
             Err(SimulationError::NotConverged { .. }) if depth < MAX_SPLITS => {
-                self.lu = None;
+                self.d.lu = None;
                 self.advance_split(t - 0.5 * h, 0.5 * h, depth + 1)?;
                 self.advance_split(t, 0.5 * h, depth + 1)
             }
@@ -575,55 +590,57 @@ impl Stepper<'_> {
         // Parts of qₙ₊₁, vₙ₊₁ and aₙ₊₁ known from step n; q̈ₙ₊₁ enters with these gains.
         let a_gain = (1.0 - c.alpha_f) / (1.0 - c.alpha_m);
         let (bq, bv) = (h * h * c.beta * a_gain, h * c.gamma * a_gain);
-        let w = &mut self.work;
-        for i in 0..self.q.len() {
-            let a_known = (self.qdd[i] * c.alpha_f - self.a[i] * c.alpha_m) / (1.0 - c.alpha_m);
+        let w = &mut self.d.scratch;
+        for i in 0..self.d.q.len() {
+            let a_known = (self.d.qdd[i] * c.alpha_f - self.d.a[i] * c.alpha_m) / (1.0 - c.alpha_m);
             w.a_known[i] = a_known;
-            w.q_known[i] = self.q[i]
-                + self.v[i] * h
-                + self.a[i] * (h * h * (0.5 - c.beta))
+            w.q_known[i] = self.d.q[i]
+                + self.d.v[i] * h
+                + self.d.a[i] * (h * h * (0.5 - c.beta))
                 + a_known * (h * h * c.beta);
-            w.v_known[i] = self.v[i] + self.a[i] * (h * (1.0 - c.gamma)) + a_known * (h * c.gamma);
+            w.v_known[i] =
+                self.d.v[i] + self.d.a[i] * (h * (1.0 - c.gamma)) + a_known * (h * c.gamma);
         }
-        w.qdd.copy_from(&self.qdd);
-        if let Some((prev, h_prev)) = &self.previous {
+        w.qdd.copy_from(&self.d.qdd);
+        if let Some((prev, h_prev)) = &self.d.previous {
             let slope = h / h_prev;
             w.qdd.zip_apply(prev, |x, p| *x += (*x - p) * slope);
         }
         let tol = self.opts.tolerance * self.weight();
         let mut last = f64::INFINITY;
         for iter in 0..self.opts.max_iterations {
-            let w = &mut self.work;
+            let w = &mut self.d.scratch;
             w.q.zip_zip_apply(&w.q_known, &w.qdd, |q, k, a| *q = k + a * bq);
             w.v.zip_zip_apply(&w.v_known, &w.qdd, |v, k, a| *v = k + a * bv);
             self.evaluate_iterate();
-            let residual = &self.eval.residual;
+            let residual = &self.d.eval.residual;
             if !residual.iter().all(|r| r.is_finite()) {
                 return Err(SimulationError::NonFinite(t));
             }
             let norm = residual.iter().fold(0.0_f64, |m, r| m.max(r.abs()));
-            let mut contacts = std::mem::take(&mut self.work.contacts);
+            let mut contacts = std::mem::take(&mut self.d.scratch.contacts);
             self.contact_state_into(&mut contacts);
-            let switched = contacts != self.contacts;
-            std::mem::swap(&mut self.contacts, &mut contacts);
-            self.work.contacts = contacts;
+            let switched = contacts != self.d.contacts;
+            std::mem::swap(&mut self.d.contacts, &mut contacts);
+            self.d.scratch.contacts = contacts;
             if norm <= tol && iter > 0 {
                 break;
             }
             let slow = iter > 2 && norm > 0.25 * last;
-            if self.lu.is_none()
+            if self.d.lu.is_none()
                 || switched
                 || slow
-                || self.since_refresh >= REFRESH_EVERY
-                || self.lu_h != h
+                || self.d.since_refresh >= REFRESH_EVERY
+                || self.d.lu_h != h
             {
-                self.lu = Some(self.iteration_matrix(bv, bq).lu());
-                self.lu_h = h;
-                self.since_refresh = 0;
+                self.d.lu = Some(self.iteration_matrix(bv, bq).lu());
+                self.d.lu_h = h;
+                self.d.since_refresh = 0;
             }
-            let w = &mut self.work;
-            w.delta.copy_from_slice(&self.eval.residual);
+            let w = &mut self.d.scratch;
+            w.delta.copy_from_slice(&self.d.eval.residual);
             if !self
+                .d
                 .lu
                 .as_ref()
                 .is_some_and(|lu| lu.solve_mut(&mut w.delta))
@@ -636,27 +653,31 @@ impl Stepper<'_> {
                 return Err(SimulationError::NotConverged { t, residual: norm });
             }
         }
-        self.since_refresh += 1;
-        let w = &self.work;
-        self.a
+        self.d.since_refresh += 1;
+        let w = &self.d.scratch;
+        self.d
+            .a
             .zip_zip_apply(&w.a_known, &w.qdd, |a, k, x| *a = k + x * a_gain);
-        self.q.copy_from(&w.q);
-        self.v.copy_from(&w.v);
-        let (prev, h_prev) = self.previous.get_or_insert_with(|| (self.qdd.clone(), h));
-        std::mem::swap(prev, &mut self.qdd);
+        self.d.q.copy_from(&w.q);
+        self.d.v.copy_from(&w.v);
+        let (prev, h_prev) = self
+            .d
+            .previous
+            .get_or_insert_with(|| (self.d.qdd.clone(), h));
+        std::mem::swap(prev, &mut self.d.qdd);
         *h_prev = h;
-        self.qdd.copy_from(&w.qdd);
+        self.d.qdd.copy_from(&w.qdd);
         Ok(())
     }
 
-    /// The output sample at the current state. After a step `self.eval` already holds the evaluation at
+    /// The output sample at the current state. After a step `self.d.eval` already holds the evaluation at
     /// the converged state (the loop stops right after evaluating it); `fresh` re-evaluates (t = 0).
     fn sample(&mut self, t: f64, fresh: bool) -> Sample {
-        let (q, v, qdd) = (self.q.clone(), self.v.clone(), self.qdd.clone());
+        let (q, v, qdd) = (self.d.q.clone(), self.d.v.clone(), self.d.qdd.clone());
         if fresh {
             self.residual(&q, &v, &qdd);
         }
-        let e = &self.eval;
+        let e = &self.d.eval;
         let sensor_accelerations = self
             .sys
             .model
@@ -672,9 +693,9 @@ impl Stepper<'_> {
             q: q.as_slice().to_vec(),
             qd: v.as_slice().to_vec(),
             qdd: qdd.as_slice().to_vec(),
-            u: self.u.clone(),
-            ud: self.ud.clone(),
-            udd: self.udd.clone(),
+            u: self.d.u.clone(),
+            ud: self.d.ud.clone(),
+            udd: self.d.udd.clone(),
             support_forces: e.support_forces.iter().map(|f| to_array(*f)).collect(),
             coupling_forces: e
                 .couplings

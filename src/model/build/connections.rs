@@ -6,7 +6,7 @@ use std::collections::HashSet;
 use super::context::*;
 use super::tree::*;
 use crate::model::error::{name_list, shown, LoadError};
-use crate::model::posture::SpringSpec;
+use crate::model::posture::{CouplingSpec, SpringSpec};
 use crate::model::*;
 use crate::planar::Pose2;
 
@@ -162,33 +162,7 @@ impl Builder<'_> {
                     )
                     .hint("a series cushion acts on a translation; remove `series` from `pitch`"));
             }
-            let mut series = [None, None];
-            for (slot, (name, direction, spec, spring)) in [
-                ("normal", Direction::Z, &c.normal, &normal),
-                ("shear", Direction::X, &c.shear, &shear),
-            ]
-            .into_iter()
-            .enumerate()
-            {
-                let Some(s) = spec.as_ref().and_then(|s| s.series.as_ref()) else {
-                    continue;
-                };
-                let skey = format!("{key}.{name}.series");
-                let (stiffness, damping, slip_force) = self.series(&skey, &c.name, s, spring)?;
-                dofs.push(Dof {
-                    name: format!("{}.{name}.node", c.name),
-                    kind: DofKind::Node {
-                        coupling: out.len(),
-                        direction,
-                    },
-                });
-                series[slot] = Some(Series {
-                    stiffness,
-                    damping,
-                    slip_force,
-                    dof: dofs.len() - 1,
-                });
-            }
+            let series = self.series_nodes(&key, c, [&normal, &shear], out.len(), dofs)?;
             out.push(Coupling {
                 name: c.name.clone(),
                 a,
@@ -202,6 +176,46 @@ impl Builder<'_> {
             });
         }
         Ok(out)
+    }
+
+    /// The series cushions of a coupling's `normal` and `shear` springs, each a massless node appended
+    /// to `dofs` (the coupling is the `coupling`-th).
+    fn series_nodes(
+        &self,
+        key: &str,
+        c: &CouplingSpec,
+        [normal, shear]: [&Spring; 2],
+        coupling: usize,
+        dofs: &mut Vec<Dof>,
+    ) -> Result<[Option<Series>; 2], LoadError> {
+        let mut series = [None, None];
+        for (slot, (name, direction, spec, spring)) in [
+            ("normal", Direction::Z, &c.normal, normal),
+            ("shear", Direction::X, &c.shear, shear),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let Some(s) = spec.as_ref().and_then(|s| s.series.as_ref()) else {
+                continue;
+            };
+            let skey = format!("{key}.{name}.series");
+            let (stiffness, damping, slip_force) = self.series(&skey, &c.name, s, spring)?;
+            dofs.push(Dof {
+                name: format!("{}.{name}.node", c.name),
+                kind: DofKind::Node {
+                    coupling,
+                    direction,
+                },
+            });
+            series[slot] = Some(Series {
+                stiffness,
+                damping,
+                slip_force,
+                dof: dofs.len() - 1,
+            });
+        }
+        Ok(series)
     }
 
     /// Checks a `series:` block against its parent element `primary`: (stiffness, damping, slip force).
@@ -271,11 +285,7 @@ impl Builder<'_> {
     }
 
     /// `b.pitch_deg` in radians: only on a link (a support's frame has its own pitch).
-    pub(super) fn end_pitch(
-        &self,
-        key: &str,
-        c: &crate::model::posture::CouplingSpec,
-    ) -> Result<f64, LoadError> {
+    pub(super) fn end_pitch(&self, key: &str, c: &CouplingSpec) -> Result<f64, LoadError> {
         let Some(deg) = c.b.pitch_deg else {
             return Ok(0.0);
         };
@@ -298,7 +308,7 @@ impl Builder<'_> {
     pub(super) fn coupling_end(
         &self,
         key: &str,
-        c: &crate::model::posture::CouplingSpec,
+        c: &CouplingSpec,
         find: &dyn Fn(&str) -> Option<(BodyPoint, f64)>,
         supports: &[Support],
     ) -> Result<CouplingEnd, LoadError> {

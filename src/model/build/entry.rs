@@ -25,33 +25,7 @@ pub(in crate::model) fn build(
         index: YamlIndex::new(text),
         tables: Default::default(),
     };
-    if let Some((line, column)) = crate::model::yaml_index::deep_flow_nesting(text, MAX_FLOW_DEPTH)
-    {
-        return Err(LoadError::at(
-            path,
-            Some(line),
-            Some(column),
-            format!("`[` / `{{` nest more than {MAX_FLOW_DEPTH} deep"),
-        )
-        .hint("a posture nests at most three levels (e.g. `a: { point: [0, 0, 0] }`): close the brackets"));
-    }
-    check_schema(&posture, text)?;
-    let file: PostureFile = serde_yaml::from_str(text).map_err(|e| yaml_error(path, text, &e))?;
-    let gravity = posture.number(
-        "gravity",
-        file.gravity.unwrap_or(STANDARD_GRAVITY),
-        Quantity::Acceleration,
-    )?;
-    if file.name.trim().is_empty() {
-        return Err(posture
-            .err("name", "the posture's `name` is empty")
-            .hint("name the posture (e.g. `name: normal-backrest-20`): reports and batches tell postures apart by it"));
-    }
-    if gravity < 0.0 {
-        return Err(posture
-            .err("gravity", "gravity must be ≥ 0 (it acts along −z)")
-            .hint("m/s², e.g. 9.80665; omit the key for standard gravity"));
-    }
+    let (file, gravity) = read_file(&posture)?;
     let urdf_file = resolve(path, &file.model);
     let tree = read_urdf(&urdf_file)?;
     let mut b = Builder {
@@ -124,6 +98,40 @@ pub(in crate::model) fn build(
     };
     crate::model::actuators::place_references(&mut model);
     Ok(model)
+}
+
+/// The posture file parsed and its top-level scalars checked: flow nesting bounded, keys known, a name
+/// given, gravity ≥ 0.
+fn read_file(posture: &Posture) -> Result<(PostureFile, f64), LoadError> {
+    let (path, text) = (posture.path, posture.text);
+    if let Some((line, column)) = crate::model::yaml_index::deep_flow_nesting(text, MAX_FLOW_DEPTH)
+    {
+        return Err(LoadError::at(
+            path,
+            Some(line),
+            Some(column),
+            format!("`[` / `{{` nest more than {MAX_FLOW_DEPTH} deep"),
+        )
+        .hint("a posture nests at most three levels (e.g. `a: { point: [0, 0, 0] }`): close the brackets"));
+    }
+    check_schema(posture, text)?;
+    let file: PostureFile = serde_yaml::from_str(text).map_err(|e| yaml_error(path, text, &e))?;
+    let gravity = posture.number(
+        "gravity",
+        file.gravity.unwrap_or(STANDARD_GRAVITY),
+        Quantity::Acceleration,
+    )?;
+    if file.name.trim().is_empty() {
+        return Err(posture
+            .err("name", "the posture's `name` is empty")
+            .hint("name the posture (e.g. `name: normal-backrest-20`): reports and batches tell postures apart by it"));
+    }
+    if gravity < 0.0 {
+        return Err(posture
+            .err("gravity", "gravity must be ≥ 0 (it acts along −z)")
+            .hint("m/s², e.g. 9.80665; omit the key for standard gravity"));
+    }
+    Ok((file, gravity))
 }
 
 /// What the actuator checks borrow from the loader.

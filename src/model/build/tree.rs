@@ -212,52 +212,8 @@ impl<'a> Builder<'a> {
         let mut stack: Vec<usize> = roots.iter().rev().map(|(li, _)| *li).collect();
         while let Some(li) = stack.pop() {
             let link = &tree.links[li];
-            let (body, pose) = match tree.parent_joint(li) {
-                None => {
-                    let coords = roots
-                        .iter()
-                        .find(|(r, _)| *r == li)
-                        .map_or([RootCoordinate::Fixed(0.0); 3], |(_, c)| *c);
-                    bodies.push(new_body(link, Attachment::Root(coords)));
-                    (bodies.len() - 1, Pose2::IDENTITY)
-                }
-                Some(j) => {
-                    let (pb, ppitch_pose) = link_frame(&links, &tree.links[j.parent].name);
-                    let origin = ppitch_pose.compose(&j.origin);
-                    let ji = tree
-                        .joints
-                        .iter()
-                        .position(|x| x.name == j.name)
-                        .unwrap_or(0);
-                    match (j.kind, joint_dof[ji]) {
-                        (UrdfJointKind::Fixed, _) | (_, None) => {
-                            merge_into(&mut bodies[pb], link, &origin);
-                            (pb, origin)
-                        }
-                        (kind, Some(dof)) => {
-                            bodies.push(new_body(
-                                link,
-                                Attachment::Joint {
-                                    parent: pb,
-                                    origin,
-                                    dof,
-                                },
-                            ));
-                            let body = bodies.len() - 1;
-                            dofs[dof].kind = match kind {
-                                UrdfJointKind::Revolute { sign } => {
-                                    DofKind::Revolute { body, sign }
-                                }
-                                UrdfJointKind::Prismatic { axis } => {
-                                    DofKind::Prismatic { body, axis }
-                                }
-                                UrdfJointKind::Fixed => unreachable_fixed(),
-                            };
-                            (body, Pose2::IDENTITY)
-                        }
-                    }
-                }
-            };
+            let (body, pose) =
+                place_link(tree, li, &roots, &joint_dof, &mut bodies, &links, &mut dofs);
             links.push((
                 link.name.clone(),
                 BodyPoint {
@@ -451,4 +407,61 @@ pub(super) fn merge_into(body: &mut Body, link: &crate::model::urdf::UrdfLink, p
     body.iyy = body.iyy + body.mass * d1 + i.iyy + i.mass * d2;
     body.mass = m;
     body.com = com;
+}
+
+/// Where link `li` goes: a root becomes a body of its own; a child either merges into its parent's body
+/// (a fixed joint, or a joint the posture does not free) or becomes a body on its joint's coordinate,
+/// whose kind is set here. Returns the body and the link's pose in that body's frame.
+fn place_link(
+    tree: &UrdfTree,
+    li: usize,
+    roots: &[(usize, [RootCoordinate; 3])],
+    joint_dof: &[Option<usize>],
+    bodies: &mut Vec<Body>,
+    links: &Links,
+    dofs: &mut [Dof],
+) -> (usize, Pose2) {
+    let link = &tree.links[li];
+    match tree.parent_joint(li) {
+        None => {
+            let coords = roots
+                .iter()
+                .find(|(r, _)| *r == li)
+                .map_or([RootCoordinate::Fixed(0.0); 3], |(_, c)| *c);
+            bodies.push(new_body(link, Attachment::Root(coords)));
+            (bodies.len() - 1, Pose2::IDENTITY)
+        }
+        Some(j) => {
+            let (pb, ppitch_pose) = link_frame(links, &tree.links[j.parent].name);
+            let origin = ppitch_pose.compose(&j.origin);
+            let ji = tree
+                .joints
+                .iter()
+                .position(|x| x.name == j.name)
+                .unwrap_or(0);
+            match (j.kind, joint_dof[ji]) {
+                (UrdfJointKind::Fixed, _) | (_, None) => {
+                    merge_into(&mut bodies[pb], link, &origin);
+                    (pb, origin)
+                }
+                (kind, Some(dof)) => {
+                    bodies.push(new_body(
+                        link,
+                        Attachment::Joint {
+                            parent: pb,
+                            origin,
+                            dof,
+                        },
+                    ));
+                    let body = bodies.len() - 1;
+                    dofs[dof].kind = match kind {
+                        UrdfJointKind::Revolute { sign } => DofKind::Revolute { body, sign },
+                        UrdfJointKind::Prismatic { axis } => DofKind::Prismatic { body, axis },
+                        UrdfJointKind::Fixed => unreachable_fixed(),
+                    };
+                    (body, Pose2::IDENTITY)
+                }
+            }
+        }
+    }
 }
