@@ -173,7 +173,7 @@ pub fn run(args: &RideArgs) -> anyhow::Result<()> {
         }
     };
     let elapsed = started.elapsed().as_secs_f64();
-    let rows: Vec<String> = results
+    let rows: Vec<seatdyn::output::table::Record> = results
         .iter()
         .flat_map(|(i, r)| files::csv_rows(*i, r))
         .collect();

@@ -120,7 +120,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
                 failed = Some(e);
                 Err(std::io::Error::other("the simulation stopped"))
             }
-            (Ok(()), None) => Ok(()),
+            (Ok(()), None) => csv.finish(),
         }
     })
     .map_err(|e| failed.take().unwrap_or(e));

@@ -1,3 +1,7 @@
+//! The prescribed motion of the inputs: sine, sweep, random, pulse, a measured record (`kind.rs` lists the
+//! kinds, `spec.rs` reads their keys), with their ramps and closed forms. It knows the model's inputs,
+//! nothing of how the body answers.
+//!
 //! Excitation signals: the prescribed motion of each model input (seat frame; m or rad), from
 //! `--excitation CHANNEL:DIR=KIND(key=value,...)` specs.
 //!
@@ -422,17 +426,13 @@ fn parse_pulse(args: &Args) -> Result<Kind, ExcitationError> {
 }
 
 /// The error of a record read from `path` for `spec`.
-fn record_error(
-    spec: &str,
-    path: &Path,
-    (line, message, hint): record::RecordError,
-) -> ExcitationError {
+fn record_error(spec: &str, path: &Path, e: record::RecordError) -> ExcitationError {
     ExcitationError::Record {
         spec: spec.to_string(),
         path: path.to_path_buf(),
-        line,
-        message,
-        hint,
+        line: e.line.map(|l| l as usize),
+        message: e.message,
+        hint: e.hint,
     }
 }
 

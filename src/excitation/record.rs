@@ -20,16 +20,15 @@
 use std::collections::VecDeque;
 use std::fs::File;
 use std::hash::{DefaultHasher, Hasher};
-use std::io::{BufRead, BufReader, Read};
+use std::io::Read;
 use std::os::unix::fs::FileExt;
 use std::path::Path;
 use std::sync::{Arc, Mutex, PoisonError};
 
-/// An error while reading a record: (line, message, hint).
-pub(crate) type RecordError = (Option<usize>, String, Option<String>);
+/// An error while reading a record: its line, what is wrong, a hint.
+pub(crate) use crate::model::csv_rows::CsvError as RecordError;
+use crate::model::csv_rows::CsvRows;
 
-/// The longest line read (bytes): without a bound, a file without line breaks would be read whole.
-const MAX_LINE_BYTES: u64 = 1 << 20;
 /// The read buffer (bytes).
 const READ_BUFFER_BYTES: usize = 64 << 10;
 /// The hint of every error a later pass finds in a file the first pass accepted.
@@ -75,62 +74,16 @@ struct Source {
     windows: Windows,
 }
 
-/// The lines of the file through a bounded buffer.
-struct Lines {
-    input: BufReader<ReadAt>,
-    /// The number of the last line read (1-based).
-    number: usize,
-    text: String,
-}
-
-impl Lines {
-    /// The next line that is neither blank nor a `#` comment, trimmed, with its number; `None` at the end.
-    fn next(&mut self) -> Result<Option<(usize, &str)>, RecordError> {
-        let (start, end) = loop {
-            self.text.clear();
-            let n = (&mut self.input)
-                .take(MAX_LINE_BYTES + 1)
-                .read_line(&mut self.text)
-                .map_err(|e| {
-                    let message = format!("cannot read the record: {e}");
-                    (Some(self.number + 1), message, None)
-                })?;
-            if n == 0 {
-                return Ok(None);
-            }
-            self.number += 1;
-            if n as u64 > MAX_LINE_BYTES {
-                return Err((
-                    Some(self.number),
-                    format!("the line is longer than {} MB", MAX_LINE_BYTES >> 20),
-                    Some("a row holds one number per column, separated by commas".into()),
-                ));
-            }
-            // A spreadsheet's UTF-8 export may start with a byte-order mark; it is not part of the first name.
-            let skip = if self.number == 1 && self.text.starts_with('\u{feff}') {
-                '\u{feff}'.len_utf8()
-            } else {
-                0
-            };
-            let raw = &self.text[skip..];
-            let line = raw.trim();
-            if !line.is_empty() && !line.starts_with('#') {
-                let start = skip + raw.len() - raw.trim_start().len();
-                break (start, start + line.len());
-            }
-        };
-        Ok(Some((self.number, &self.text[start..end])))
-    }
-}
-
 /// The samples of a record row by row, each row checked as it is read.
 struct Rows {
     source: Arc<Source>,
-    lines: Lines,
+    rows: CsvRows<ReadAt>,
     /// Index of the time column, of the acceleration column, and the header's number of fields.
     time: usize,
     column: usize,
     fields: usize,
+    /// The line of the last row read.
+    line: u64,
     previous: Option<f64>,
     /// Digest of the samples read since the last [`Rows::take_digest`], and their count.
     digest: DefaultHasher,
@@ -142,59 +95,43 @@ struct Rows {
 impl Rows {
     /// Opens the record at its start and reads the header.
     fn open(source: &Arc<Source>) -> Result<Rows, RecordError> {
-        let mut lines = Lines {
-            input: BufReader::with_capacity(
-                READ_BUFFER_BYTES,
-                ReadAt {
-                    file: source.file.clone(),
-                    offset: 0,
-                },
-            ),
-            number: 0,
-            text: String::new(),
+        let input = ReadAt {
+            file: source.file.clone(),
+            offset: 0,
         };
         let (time, column) = (source.time.as_str(), source.column.as_str());
-        let Some((lineno, line)) = lines.next()? else {
-            return Err((
-                None,
-                "the file is empty (no header line)".into(),
-                Some(format!(
+        let Some(rows) = CsvRows::new(input, READ_BUFFER_BYTES)? else {
+            return Err(RecordError {
+                line: None,
+                message: "the file is empty (no header line)".into(),
+                hint: Some(format!(
                     "the first line names the columns, e.g. {time},{column}"
                 )),
-            ));
+            });
         };
-        let names: Vec<&str> = line
-            .split(',')
-            .map(|f| f.trim().trim_matches('"'))
-            .collect();
-        let find = |name: &str| names.iter().position(|f| *f == name);
-        let columns = format!("its columns are {}", names.join(", "));
-        if let Some(dup) = [time, column]
-            .iter()
-            .find(|n| names.iter().filter(|f| *f == *n).count() > 1)
-        {
-            return Err((
-                Some(lineno),
-                format!("the header names column `{dup}` more than once"),
-                Some("give each column a distinct name".into()),
-            ));
-        }
+        rows.distinct(&[time, column])?;
         let missing = |what: &str, name: &str, key: &str| {
-            (
-                Some(lineno),
+            let columns = format!("its columns are {}", rows.columns().join(", "));
+            RecordError::at(
+                rows.header_line(),
                 format!("no {what}`{name}` in the header"),
-                Some(format!("{columns}; choose one with {key}=NAME")),
             )
+            .hint(format!("{columns}; choose one with {key}=NAME"))
         };
-        let time_index = find(time).ok_or_else(|| missing("time column ", time, "time"))?;
-        let column_index = find(column).ok_or_else(|| missing("column ", column, "column"))?;
-        let fields = names.len();
+        let time_index = rows
+            .column(time)
+            .map_err(|_| missing("time column ", time, "time"))?;
+        let column_index = rows
+            .column(column)
+            .map_err(|_| missing("column ", column, "column"))?;
+        let (fields, header_line) = (rows.columns().len(), rows.header_line());
         Ok(Rows {
             source: source.clone(),
-            lines,
+            rows,
             time: time_index,
             column: column_index,
             fields,
+            line: header_line,
             previous: None,
             digest: DefaultHasher::new(),
             count: 0,
@@ -204,32 +141,24 @@ impl Rows {
 
     /// The next sample (time, scaled acceleration), or `None` at the end of the file.
     fn next(&mut self) -> Result<Option<(f64, f64)>, RecordError> {
-        let Some((lineno, line)) = self.lines.next()? else {
+        let Some(row) = self.rows.next()? else {
             return Ok(None);
         };
-        let (mut count, mut time, mut value) = (0, "", "");
-        for (i, field) in line.split(',').enumerate() {
-            if i == self.time {
-                time = field;
-            }
-            if i == self.column {
-                value = field;
-            }
-            count += 1;
+        let lineno = row.line;
+        self.line = lineno;
+        if row.len() != self.fields {
+            let message = format!("{} fields, the header has {}", row.len(), self.fields);
+            return Err(RecordError::at(lineno, message));
         }
-        if count != self.fields {
-            let message = format!("{count} fields, the header has {}", self.fields);
-            return Err((Some(lineno), message, None));
-        }
-        let t = number(lineno, time, &self.source.time)?;
-        let x = number(lineno, value, &self.source.column)?;
+        let t = number(lineno, row.cell(self.time), &self.source.time)?;
+        let x = number(lineno, row.cell(self.column), &self.source.column)?;
         if let Some(prev) = self.previous {
             if t <= prev {
-                return Err((
-                    Some(lineno),
+                return Err(RecordError::at(
+                    lineno,
                     format!("time {t} s does not increase (the row before is at {prev} s)"),
-                    Some("rows must be in strictly increasing time".into()),
-                ));
+                )
+                .hint("rows must be in strictly increasing time"));
             }
         }
         self.previous = Some(t);
@@ -252,15 +181,14 @@ impl Rows {
     }
 }
 
-/// A field as a finite number (quotes and blanks around it removed).
-fn number(line: usize, field: &str, name: &str) -> Result<f64, RecordError> {
-    let text = field.trim().trim_matches('"');
+/// A cell as a finite number.
+fn number(line: u64, text: &str, name: &str) -> Result<f64, RecordError> {
     text.parse::<f64>()
         .ok()
         .filter(|x| x.is_finite())
         .ok_or_else(|| {
             let message = format!("`{text}` in column `{name}` is not a finite number");
-            (Some(line), message, None)
+            RecordError::at(line, message)
         })
 }
 
@@ -272,7 +200,7 @@ enum Digests {
 }
 
 impl Digests {
-    fn check(&mut self, digest: u64, line: usize) -> Result<(), RecordError> {
+    fn check(&mut self, digest: u64, line: u64) -> Result<(), RecordError> {
         match self {
             Digests::Record(all) => all.push(digest),
             Digests::Verify(expected, next) => {
@@ -280,7 +208,7 @@ impl Digests {
                 *next += 1;
                 if !same {
                     let message = "the rows up to this line differ from the first reading";
-                    return Err((Some(line), message.into(), None));
+                    return Err(RecordError::at(line, message));
                 }
             }
         }
@@ -391,7 +319,7 @@ impl Spline {
             self.a.push(a);
         }
         let digest = self.rows.take_digest(self.at_end);
-        self.digests.check(digest, self.rows.lines.number)?;
+        self.digests.check(digest, self.rows.line)?;
         natural_spline(&self.x, &self.a, &mut self.m);
         self.ready = if self.at_end {
             self.first + self.x.len()
@@ -539,16 +467,12 @@ impl Stream {
 }
 
 /// An error of a later pass says that the file changed.
-fn changed((line, message, hint): RecordError, again: bool) -> RecordError {
-    (
-        line,
-        message,
-        if again {
-            Some(CHANGED_HINT.into())
-        } else {
-            hint
-        },
-    )
+fn changed(e: RecordError, again: bool) -> RecordError {
+    if again {
+        e.hint(CHANGED_HINT)
+    } else {
+        e
+    }
 }
 
 /// What the passes found: the same for every copy of the record.
@@ -599,14 +523,18 @@ impl Record {
         scale: f64,
         windows: Windows,
     ) -> Result<Record, RecordError> {
-        let cannot = |e: std::io::Error| (None, format!("cannot read the record: {e}"), None);
+        let cannot = |e: std::io::Error| RecordError {
+            line: None,
+            message: format!("cannot read the record: {e}"),
+            hint: None,
+        };
         let file = File::open(path).map_err(cannot)?;
         if !file.metadata().map_err(cannot)?.is_file() {
-            return Err((
-                None,
-                "not a regular file: a measured record is read more than once (its means are removed before the run)".into(),
-                Some("save the record to a file first".into()),
-            ));
+            return Err(RecordError {
+                line: None,
+                message: "not a regular file: a measured record is read more than once (its means are removed before the run)".into(),
+                hint: Some("save the record to a file first".into()),
+            });
         }
         let source = Arc::new(Source {
             file: Arc::new(file),
@@ -619,7 +547,11 @@ impl Record {
         let samples = first.spline.next;
         if samples < 4 {
             let message = format!("{samples} samples; at least 4 are needed");
-            return Err((None, message, None));
+            return Err(RecordError {
+                line: None,
+                message,
+                hint: None,
+            });
         }
         let length = first.previous.map_or(0.0, |k| k.x);
         let digests = first.spline.digests.into_recorded();
@@ -729,7 +661,11 @@ impl Cursor {
         self.intervals
             .get(i.saturating_sub(1))
             .copied()
-            .ok_or_else(|| (None, "the record has no samples".into(), None))
+            .ok_or_else(|| RecordError {
+                line: None,
+                message: "the record has no samples".into(),
+                hint: None,
+            })
     }
 }
 
@@ -872,7 +808,11 @@ mod tests {
         .unwrap();
         let clone = r.clone();
         assert!(clone.at(1.0)[2].is_nan());
-        let (line, message, hint) = clone.failure().unwrap();
+        let RecordError {
+            line,
+            message,
+            hint,
+        } = clone.failure().unwrap();
         assert!(line.is_some() && message.contains("differ"), "{message}");
         assert!(hint.unwrap().contains("has changed"));
     }

@@ -226,7 +226,6 @@ pub fn evaluate_columns(
     columns: &[(&str, &[f64])],
     request: &ExposureRequest,
 ) -> Result<ExposureReport, RecordError> {
-    use std::fmt::Write as _;
     let name = Path::new("<arrays>");
     if let Some((c, v)) = columns.iter().find(|(_, v)| v.len() != time_s.len()) {
         return Err(RecordError {
@@ -240,25 +239,30 @@ pub fn evaluate_columns(
             hint: "give one value per time".into(),
         });
     }
-    let mut text = String::from("time_s");
-    for (c, _) in columns {
-        text.push(',');
-        text.push_str(c);
-    }
-    text.push('\n');
+    // The columns as a CSV table, so that they are checked as a record file is (sampling, finiteness).
+    let mut table = csv::Writer::from_writer(Vec::new());
+    let table_error = |e: csv::Error| RecordError {
+        path: name.to_path_buf(),
+        line: 0,
+        message: format!("cannot tabulate the columns: {e}"),
+        hint: "give finite numbers".into(),
+    };
+    let header = std::iter::once("time_s").chain(columns.iter().map(|(c, _)| *c));
+    table.write_record(header).map_err(table_error)?;
     for (i, t) in time_s.iter().enumerate() {
-        let _ = write!(text, "{t}");
-        for (_, v) in columns {
-            let _ = write!(text, ",{}", v[i]);
-        }
-        text.push('\n');
+        let row =
+            std::iter::once(t.to_string()).chain(columns.iter().map(|(_, v)| v[i].to_string()));
+        table.write_record(row).map_err(table_error)?;
     }
+    let text = table
+        .into_inner()
+        .map_err(|e| table_error(e.into_error().into()))?;
     let mut wanted: Vec<&str> = request.signals.iter().map(|s| s.column.as_str()).collect();
     if let Some(seat) = &request.seat {
         wanted.push(&seat.seat_column);
         wanted.push(&seat.floor_column);
     }
-    let input = Box::new(std::io::Cursor::new(text.into_bytes()));
+    let input = Box::new(std::io::Cursor::new(text));
     let mut reader = RecordReader::from_reader(name, input, &wanted)?;
     evaluate_reader(&mut reader, request)
 }

@@ -3,7 +3,9 @@
 
 use std::collections::VecDeque;
 use std::fs::File;
-use std::io::{BufRead, BufReader};
+use std::io::Read;
+
+use crate::model::csv_rows::{CsvError, CsvRows};
 use std::path::{Path, PathBuf};
 
 /// The name of the time column, s.
@@ -32,25 +34,25 @@ pub struct RecordError {
 /// A record being read: the header has been parsed, rows come one at a time.
 pub struct RecordReader {
     path: PathBuf,
-    input: Box<dyn BufRead>,
-    columns: Vec<String>,
+    rows: CsvRows<Box<dyn Read>>,
     time_index: usize,
     selected: Vec<usize>,
+    /// The names of `time_index` and `selected`, for errors.
+    names: Vec<String>,
+    /// The line of the last row read.
     line: u64,
-    buffer: String,
     ahead: VecDeque<(u64, Vec<f64>)>,
     dt_s: f64,
     time_resolution_s: f64,
     previous_time: Option<f64>,
     row: Vec<f64>,
-    cells: Vec<usize>,
 }
 
 impl std::fmt::Debug for RecordReader {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("RecordReader")
             .field("path", &self.path)
-            .field("columns", &self.columns)
+            .field("columns", &self.rows.columns())
             .finish()
     }
 }
@@ -65,35 +67,61 @@ impl RecordReader {
             message: format!("cannot open: {e}"),
             hint: "check the path of the record".into(),
         })?;
-        Self::from_reader(
-            path,
-            Box::new(BufReader::with_capacity(1 << 20, file)),
-            wanted,
-        )
+        Self::from_reader(path, Box::new(file), wanted)
     }
 
-    /// Reads a record from any buffered input; `path` only names it in errors.
+    /// Reads a record from any input; `path` only names it in errors.
     pub fn from_reader(
         path: &Path,
-        input: Box<dyn BufRead>,
+        input: Box<dyn Read>,
         wanted: &[&str],
     ) -> Result<Self, RecordError> {
+        let at = |e: CsvError| {
+            located(
+                path,
+                e,
+                "a record holds one number per column, separated by commas",
+            )
+        };
+        let rows = CsvRows::new(input, 1 << 20)
+            .map_err(at)?
+            .ok_or_else(|| RecordError {
+                path: path.to_path_buf(),
+                line: 1,
+                message: "the record is empty".into(),
+                hint: "a record starts with a header line `time_s,...`".into(),
+            })?;
+        // The header's own problems first (a name given twice), then what is missing, time first.
+        let names: Vec<&str> = std::iter::once(TIME_COLUMN)
+            .chain(wanted.iter().copied())
+            .collect();
+        rows.distinct(&names).map_err(at)?;
+        if rows.column(TIME_COLUMN).is_err() {
+            return Err(RecordError {
+                path: path.to_path_buf(),
+                line: rows.header_line(),
+                message: format!("no `{TIME_COLUMN}` column"),
+                hint: format!("the columns are: {}", rows.columns().join(", ")),
+            });
+        }
+        let indices: Vec<usize> = names
+            .iter()
+            .map(|n| rows.column(n))
+            .collect::<Result<_, _>>()
+            .map_err(at)?;
         let mut reader = RecordReader {
             path: path.to_path_buf(),
-            input,
-            columns: Vec::new(),
-            time_index: 0,
-            selected: Vec::new(),
-            line: 0,
-            buffer: String::new(),
+            line: rows.header_line(),
+            rows,
+            time_index: indices[0],
+            selected: indices[1..].to_vec(),
+            names: names.iter().map(|n| n.to_string()).collect(),
             ahead: VecDeque::new(),
             dt_s: f64::NAN,
             time_resolution_s: 0.0,
             previous_time: None,
             row: vec![0.0; wanted.len() + 1],
-            cells: Vec::new(),
         };
-        reader.read_header(wanted)?;
         reader.read_ahead()?;
         Ok(reader)
     }
@@ -105,7 +133,7 @@ impl RecordReader {
 
     /// The header's column names.
     pub fn columns(&self) -> &[String] {
-        &self.columns
+        self.rows.columns()
     }
 
     /// The sampling interval, s (the mean step of the first rows).
@@ -127,142 +155,47 @@ impl RecordReader {
         }
     }
 
-    fn read_line(&mut self) -> Result<bool, RecordError> {
-        loop {
-            self.buffer.clear();
-            let n = self.input.read_line(&mut self.buffer).map_err(|e| {
-                self.error(
-                    self.line + 1,
-                    format!("cannot read: {e}"),
-                    "the file may be truncated or not text",
-                )
-            })?;
-            if n == 0 {
-                return Ok(false);
-            }
-            self.line += 1;
-            if !self.buffer.trim().is_empty() {
-                return Ok(true);
-            }
-        }
-    }
-
-    fn read_header(&mut self, wanted: &[&str]) -> Result<(), RecordError> {
-        if !self.read_line()? {
-            return Err(self.error(
-                1,
-                "the record is empty".into(),
-                "a record starts with a header line `time_s,...`",
-            ));
-        }
-        self.columns = self
-            .buffer
-            .trim_end()
-            .trim_start_matches('\u{feff}') // the byte-order mark of a spreadsheet's UTF-8 export
-            .split(',')
-            .map(|c| c.trim().trim_matches('"').to_string())
-            .collect();
-        let known = self.columns.join(", ");
-        let find = |name: &str| self.columns.iter().position(|c| c == name);
-        let named = |name: &str| self.columns.iter().filter(|c| *c == name).count();
-        if let Some(dup) = std::iter::once(TIME_COLUMN)
-            .chain(wanted.iter().copied())
-            .find(|w| named(w) > 1)
-        {
-            return Err(self.error(
-                self.line,
-                format!("the header names column `{dup}` more than once"),
-                "give each column a distinct name",
-            ));
-        }
-        self.time_index = find(TIME_COLUMN).ok_or_else(|| {
-            self.error(
-                self.line,
-                format!("no `{TIME_COLUMN}` column"),
-                format!("the columns are: {known}"),
-            )
-        })?;
-        self.selected = wanted
-            .iter()
-            .map(|w| {
-                find(w).ok_or_else(|| {
-                    self.error(
-                        self.line,
-                        format!("no column `{w}`"),
-                        format!("the columns are: {known}"),
-                    )
-                })
-            })
-            .collect::<Result<_, _>>()?;
-        Ok(())
-    }
-
-    /// Parses the current line into `self.row` = [time, selected...].
-    fn parse_line(&mut self) -> Result<(), RecordError> {
-        let line = self.buffer.trim_end_matches(['\n', '\r']);
-        self.cells.clear();
-        self.cells.push(0);
-        self.cells
-            .extend(line.match_indices(',').map(|(i, _)| i + 1));
-        if self.cells.len() != self.columns.len() {
-            return Err(self.error(
-                self.line,
-                format!(
-                    "{} cells, the header has {} columns",
-                    self.cells.len(),
-                    self.columns.len()
-                ),
-                "every row needs one value per column",
-            ));
-        }
-        let cell = |k: usize| {
-            let start = self.cells[k];
-            let end = self.cells.get(k + 1).map_or(line.len(), |e| e - 1);
-            line[start..end].trim()
+    /// Reads the next row into `self.row` = [time, selected...]; false at the end of the record. With
+    /// `time_text`, the time cell's text is handed to it (the printed resolution is read from it).
+    fn read_row(&mut self, time_text: Option<&mut dyn FnMut(&str)>) -> Result<bool, RecordError> {
+        let path = &self.path;
+        let columns = self.rows.columns().len();
+        let Some(row) = self
+            .rows
+            .next()
+            .map_err(|e| located(path, e, "the file may be truncated or not text"))?
+        else {
+            return Ok(false);
         };
+        self.line = row.line;
+        let fail = |e: CsvError| located(path, e, "");
+        row.expect_cells(columns).map_err(fail)?;
         for (slot, index) in std::iter::once(self.time_index)
             .chain(self.selected.iter().copied())
             .enumerate()
         {
-            let text = cell(index);
-            let value: f64 = text.parse().map_err(|_| {
-                self.error(
-                    self.line,
-                    format!("column `{}`: `{text}` is not a number", self.columns[index]),
-                    "cells hold plain decimal numbers (SI units)",
-                )
-            })?;
-            if !value.is_finite() {
-                return Err(self.error(
-                    self.line,
-                    format!("column `{}`: `{text}` is not finite", self.columns[index]),
-                    "remove or repair the row",
-                ));
-            }
-            self.row[slot] = value;
+            self.row[slot] = row.number(index, &self.names[slot]).map_err(fail)?;
         }
-        Ok(())
+        if let Some(f) = time_text {
+            f(row.cell(self.time_index));
+        }
+        Ok(true)
     }
 
     /// Reads the first rows to fix the sampling interval (their mean step) and the printed time resolution.
     fn read_ahead(&mut self) -> Result<(), RecordError> {
         let mut decimals = 0usize;
-        while self.ahead.len() < LOOKAHEAD_ROWS && self.read_line()? {
-            self.parse_line()?;
+        let mut text = |t: &str| {
+            if !t.contains(['e', 'E']) {
+                decimals = decimals.max(t.split_once('.').map_or(0, |(_, d)| d.len()));
+            }
+        };
+        while self.ahead.len() < LOOKAHEAD_ROWS && self.read_row(Some(&mut text))? {
             if let Some((_, prev)) = self.ahead.back() {
                 if self.row[0] <= prev[0] {
                     let message = format!("time goes from {} s to {} s", prev[0], self.row[0]);
                     return Err(self.error(self.line, message, MONOTONIC_HINT));
                 }
-            }
-            let text = self
-                .buffer
-                .split(',')
-                .nth(self.time_index)
-                .unwrap_or("")
-                .trim();
-            if !text.contains(['e', 'E']) {
-                decimals = decimals.max(text.split_once('.').map_or(0, |(_, d)| d.len()));
             }
             self.ahead.push_back((self.line, self.row.clone()));
         }
@@ -344,11 +277,20 @@ impl RecordReader {
             self.row.copy_from_slice(&row);
             return Ok(Some(&self.row));
         }
-        if !self.read_line()? {
+        if !self.read_row(None)? {
             return Ok(None);
         }
-        self.parse_line()?;
         self.check_time(self.line, self.row[0])?;
         Ok(Some(&self.row))
+    }
+}
+
+/// A table error of the record at `path`, with `hint` where the table gave none.
+fn located(path: &Path, e: CsvError, hint: &str) -> RecordError {
+    RecordError {
+        path: path.to_path_buf(),
+        line: e.line.unwrap_or(0),
+        message: e.message,
+        hint: e.hint.unwrap_or_else(|| hint.to_string()),
     }
 }

@@ -11,6 +11,7 @@ use std::sync::OnceLock;
 use nalgebra::Complex;
 
 use super::sections::AnalogSection;
+use crate::model::csv_rows::CsvRows;
 
 /// The weighting parameters as shipped (ISO 2631-1 table 3, ISO 8041), embedded so the binary is self-contained.
 const PARAMETERS_CSV: &str = include_str!("../../data/iso8041/parameters.csv");
@@ -190,44 +191,39 @@ static PARAMETER_TABLE: OnceLock<Vec<WeightingParameters>> = OnceLock::new();
 /// Parses the embedded table. It ships with the crate and is checked by tests, so a malformed table is a
 /// build defect, not a user error.
 fn parse_parameter_table() -> Vec<WeightingParameters> {
-    let mut rows = PARAMETERS_CSV.lines().filter(|l| !l.trim().is_empty());
-    let header: Vec<&str> = rows
-        .next()
-        .expect("parameters.csv has a header")
-        .split(',')
-        .collect();
+    let mut rows = CsvRows::new(PARAMETERS_CSV.as_bytes(), 1 << 14)
+        .expect("parameters.csv reads")
+        .expect("parameters.csv has a header");
+    let header = rows.columns().to_vec();
     let col = |name: &str| {
         header
             .iter()
             .position(|h| *h == name)
             .expect("parameters.csv column")
     };
-    let number = |cell: &str| match cell.trim() {
+    let number = |cell: &str| match cell {
         "" => f64::NAN,
         "inf" => f64::INFINITY,
         v => v.parse().expect("parameters.csv holds numbers"),
     };
-    let table: Vec<(String, WeightingParameters)> = rows
-        .map(|line| {
-            let (numeric, usage) = line.split_once(",\"").unwrap_or((line, ""));
-            let cells: Vec<&str> = numeric.split(',').collect();
-            let get = |name: &str| number(cells[col(name)]);
-            let params = WeightingParameters {
-                f1_hz: get("f1_hz"),
-                f2_hz: get("f2_hz"),
-                f3_hz: get("f3_hz"),
-                f4_hz: get("f4_hz"),
-                q4: get("Q4"),
-                f5_hz: get("f5_hz"),
-                q5: get("Q5"),
-                f6_hz: get("f6_hz"),
-                q6: get("Q6"),
-                k: get("K"),
-                usage: usage.trim_end_matches('"').to_string(),
-            };
-            (cells[col("weighting")].to_string(), params)
-        })
-        .collect();
+    let mut table: Vec<(String, WeightingParameters)> = Vec::new();
+    while let Some(row) = rows.next().expect("parameters.csv reads") {
+        let get = |name: &str| number(row.cell(col(name)));
+        let params = WeightingParameters {
+            f1_hz: get("f1_hz"),
+            f2_hz: get("f2_hz"),
+            f3_hz: get("f3_hz"),
+            f4_hz: get("f4_hz"),
+            q4: get("Q4"),
+            f5_hz: get("f5_hz"),
+            q5: get("Q5"),
+            f6_hz: get("f6_hz"),
+            q6: get("Q6"),
+            k: get("K"),
+            usage: row.cell(col("use")).to_string(),
+        };
+        table.push((row.cell(col("weighting")).to_string(), params));
+    }
     ALL_WEIGHTINGS
         .iter()
         .map(|w| {

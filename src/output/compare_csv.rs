@@ -4,11 +4,11 @@
 use std::io::{self, Write};
 
 use super::html::{csv_table, link, Page};
-use super::table::csv_field as field;
+use super::table::CsvOut;
 use crate::validation::compare::{Row, LOAD_SUPPORTS, MODES};
 
-/// The CSV header (units in the names).
-pub fn header() -> String {
+/// The CSV header's columns (units in the names).
+pub fn header() -> Vec<String> {
     let mut h: Vec<String> = [
         "posture",
         "file",
@@ -34,7 +34,7 @@ pub fn header() -> String {
     }
     h.push("seat_wk".into());
     h.push("seat_response".into());
-    h.join(",")
+    h
 }
 
 /// A number cell with 7 significant digits (the models' inputs carry fewer); empty when not defined
@@ -50,12 +50,12 @@ fn num(v: f64) -> String {
     format!("{v:.decimals$}")
 }
 
-/// One CSV line for `r`.
-pub fn csv_row(r: &Row) -> String {
+/// The cells of `r`'s row.
+pub fn csv_row(r: &Row) -> Vec<String> {
     let f = &r.features;
     let mut c = vec![
-        field(&r.name),
-        field(&r.file.display().to_string()),
+        r.name.clone(),
+        r.file.display().to_string(),
         r.dofs.to_string(),
         num(r.mass_kg),
         num(f.am_peak_hz),
@@ -79,20 +79,20 @@ pub fn csv_row(r: &Row) -> String {
     match &r.seat {
         Some((v, what)) => {
             c.push(num(*v));
-            c.push(field(what));
+            c.push(what.to_string());
         }
         None => c.extend([String::new(), String::new()]),
     }
-    c.join(",")
+    c
 }
 
 /// Writes the table: the header, then one line per row.
 pub fn write_csv(w: &mut dyn Write, rows: &[Row]) -> io::Result<()> {
-    writeln!(w, "{}", header())?;
+    let mut out = CsvOut::new(w, &header())?;
     for r in rows {
-        writeln!(w, "{}", csv_row(r))?;
+        out.record(csv_row(r))?;
     }
-    Ok(())
+    out.finish()
 }
 
 /// The page beside `compare --plot`'s SVG: the plot inline (`svg`, the text of the file `svg_name`), the

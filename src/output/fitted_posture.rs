@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use super::atomic::{resolve_links, write_atomic, Temporary};
 use super::guard::{OverwritesInput, ReadFiles};
+use super::table::CsvOut;
 use crate::model::parameters::{self, Edit, Parameter};
 use crate::model::yaml_index::YamlIndex;
 use crate::model::{LoadError, Model};
@@ -664,12 +665,68 @@ fn param_rows<'a>(problem: &'a JointProblem, report: &JointReport) -> Vec<ParamR
         .collect()
 }
 
-fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
+/// A table written to text through the csv crate.
+fn csv_text(header: &str, rows: impl IntoIterator<Item = Vec<String>>) -> String {
+    let mut text = Vec::new();
+    let header: Vec<&str> = header.split(',').collect();
+    let written = CsvOut::new(&mut text, &header).and_then(|mut out| {
+        rows.into_iter().try_for_each(|r| out.record(r))?;
+        out.finish()
+    });
+    // Writing to memory cannot fail.
+    debug_assert!(written.is_ok());
+    String::from_utf8(text).unwrap_or_default()
+}
+
+/// fit-parameters.csv: each fitted parameter, its bounds with their source, start, result, bound hit.
+fn parameters_csv(params: &[ParamRow]) -> String {
+    let header = "paths,postures,specific_to,lower,upper,bound_source,start,fitted,at_bound";
+    csv_text(
+        header,
+        params.iter().map(|p| {
+            vec![
+                p.paths.join(";"),
+                p.postures.join(";"),
+                p.specific_to.unwrap_or("").to_string(),
+                format!("{:e}", p.lower),
+                format!("{:e}", p.upper),
+                p.bound_source.to_string(),
+                format!("{:e}", p.start),
+                format!("{:e}", p.fitted),
+                p.at_bound.to_string(),
+            ]
+        }),
+    )
+}
+
+/// fit-terms.csv: each term of the cost before and after the fit.
+fn terms_csv(terms: &[TermRow]) -> String {
+    let header = "role,posture,term,weight,range_weight,relative_rms_before,relative_rms_after,within_range_before,within_range_after,cost_before,cost_after";
+    let rel = |v: &TermValue| {
+        if v.relative_rms.is_nan() {
+            String::new()
+        } else {
+            format!("{:e}", v.relative_rms)
+        }
+    };
+    csv_text(
+        header,
+        terms.iter().map(|t| {
+            vec![
+                t.role.to_string(),
+                t.posture.to_string(),
+                t.term.to_string(),
+                t.weight.to_string(),
+                opt(t.range_weight),
+                rel(t.before),
+                rel(t.after),
+                opt(t.before.within_range),
+                opt(t.after.within_range),
+                format!("{:e}", t.before.cost),
+                format!("{:e}", t.after.cost),
+            ]
+        }),
+    )
 }
 
 fn opt(v: Option<f64>) -> String {
@@ -703,55 +760,13 @@ pub fn write_joint_report(
         "seed": problem.spec.seed,
         "max_iters": problem.spec.max_iters,
     });
-    let mut pcsv =
-        String::from("paths,postures,specific_to,lower,upper,bound_source,start,fitted,at_bound\n");
-    for p in &params {
-        pcsv.push_str(&format!(
-            "{},{},{},{:e},{:e},{},{:e},{:e},{}\n",
-            csv_field(&p.paths.join(";")),
-            csv_field(&p.postures.join(";")),
-            p.specific_to.unwrap_or(""),
-            p.lower,
-            p.upper,
-            csv_field(p.bound_source),
-            p.start,
-            p.fitted,
-            p.at_bound
-        ));
-    }
-    let mut tcsv = String::from(
-        "role,posture,term,weight,range_weight,relative_rms_before,relative_rms_after,within_range_before,within_range_after,cost_before,cost_after\n",
-    );
-    for t in &terms {
-        let rel = |v: &TermValue| {
-            if v.relative_rms.is_nan() {
-                String::new()
-            } else {
-                format!("{:e}", v.relative_rms)
-            }
-        };
-        tcsv.push_str(&format!(
-            "{},{},{},{},{},{},{},{},{},{:e},{:e}\n",
-            t.role,
-            csv_field(t.posture),
-            csv_field(&t.term),
-            t.weight,
-            opt(t.range_weight),
-            rel(t.before),
-            rel(t.after),
-            opt(t.before.within_range),
-            opt(t.after.within_range),
-            t.before.cost,
-            t.after.cost
-        ));
-    }
     let files = [
         (
             "fit-report.json",
             serde_json::to_string_pretty(&json).unwrap_or_default() + "\n",
         ),
-        ("fit-parameters.csv", pcsv),
-        ("fit-terms.csv", tcsv),
+        ("fit-parameters.csv", parameters_csv(&params)),
+        ("fit-terms.csv", terms_csv(&terms)),
     ];
     let mut written = Vec::new();
     for (name, text) in files {

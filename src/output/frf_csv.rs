@@ -4,7 +4,7 @@
 
 use std::io::{self, Write};
 
-use super::table::Num;
+use super::table::{CsvOut, Num};
 use crate::analysis::Frf;
 
 /// The CSV header.
@@ -37,7 +37,8 @@ pub fn unwrapped_phase_deg(values: &[nalgebra::Complex<f64>]) -> Vec<f64> {
 
 /// Writes `frf` as long-form CSV.
 pub fn write_frf_csv(frf: &Frf, out: &mut dyn Write) -> io::Result<()> {
-    writeln!(out, "{FRF_HEADER}")?;
+    let header: Vec<&str> = FRF_HEADER.split(',').collect();
+    let mut out = CsvOut::new(out, &header)?;
     let nq = frf.quantities.len();
     for (i, input) in frf.input_ids.iter().enumerate() {
         let phases: Vec<Vec<f64>> = (0..nq)
@@ -46,20 +47,19 @@ pub fn write_frf_csv(frf: &Frf, out: &mut dyn Write) -> io::Result<()> {
         for (f, freq) in frf.frequencies_hz.iter().enumerate() {
             for (q, quantity) in frf.quantities.iter().enumerate() {
                 let v = frf.get(i, q)[f];
-                writeln!(
-                    out,
-                    "{input},{},{},{},{},{},{}",
-                    Num(*freq),
-                    quantity.name,
-                    Num(v.norm()),
-                    Num(phases[q][f]),
-                    Num(v.re),
-                    Num(v.im)
-                )?;
+                out.row(&[
+                    input,
+                    &Num(*freq),
+                    &quantity.name,
+                    &Num(v.norm()),
+                    &Num(phases[q][f]),
+                    &Num(v.re),
+                    &Num(v.im),
+                ])?;
             }
         }
     }
-    Ok(())
+    out.finish()
 }
 
 /// Writes an estimated FRF in the same long form plus a `coherence` column.
@@ -67,25 +67,25 @@ pub fn write_measured_csv(
     m: &crate::analysis::estimation::measured_frf::MeasuredFrf,
     out: &mut dyn Write,
 ) -> io::Result<()> {
-    writeln!(out, "{FRF_HEADER},coherence")?;
+    let header: Vec<&str> = FRF_HEADER.split(',').chain(["coherence"]).collect();
+    let mut out = CsvOut::new(out, &header)?;
     let phases: Vec<Vec<f64>> = m.values.iter().map(|v| unwrapped_phase_deg(v)).collect();
     for (f, freq) in m.frequencies_hz.iter().enumerate() {
         for (q, name) in m.names.iter().enumerate() {
             let v = m.values[q][f];
-            writeln!(
-                out,
-                "{},{},{name},{},{},{},{},{}",
-                m.input,
-                Num(*freq),
-                Num(v.norm()),
-                Num(phases[q][f]),
-                Num(v.re),
-                Num(v.im),
-                Num(m.coherence[q][f])
-            )?;
+            out.row(&[
+                &m.input,
+                &Num(*freq),
+                name,
+                &Num(v.norm()),
+                &Num(phases[q][f]),
+                &Num(v.re),
+                &Num(v.im),
+                &Num(m.coherence[q][f]),
+            ])?;
         }
     }
-    Ok(())
+    out.finish()
 }
 
 #[cfg(test)]

@@ -4,6 +4,8 @@
 
 use std::fmt::Write as _;
 
+use crate::model::csv_rows::CsvRows;
+
 /// `s` with the characters HTML gives a meaning escaped.
 pub fn escape(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
@@ -184,35 +186,18 @@ pub fn link(href: &str, text: &str) -> String {
     format!("<a href=\"{}\">{}</a>", escape(href), escape(text))
 }
 
-/// The fields of one CSV line (RFC 4180 quoting: `"a, b"` and `""` inside quotes).
-pub fn csv_fields(line: &str) -> Vec<String> {
-    let mut out = Vec::new();
-    let mut field = String::new();
-    let mut quoted = false;
-    let mut chars = line.chars().peekable();
-    while let Some(c) = chars.next() {
-        match (c, quoted) {
-            ('"', true) if chars.peek() == Some(&'"') => {
-                field.push('"');
-                chars.next();
-            }
-            ('"', _) => quoted = !quoted,
-            (',', false) => out.push(std::mem::take(&mut field)),
-            (c, _) => field.push(c),
-        }
-    }
-    out.push(field);
-    out
-}
-
-/// A table of CSV text: its first line is the header.
+/// A table of CSV text (as seatdyn writes it, read back by the csv crate): its first line is the header.
 pub fn csv_table(page: &mut Page, csv: &str) {
-    let mut lines = csv.lines();
-    let header = lines.next().map(csv_fields).unwrap_or_default();
-    let rows: Vec<Vec<Cell>> = lines
-        .filter(|l| !l.is_empty())
-        .map(|l| csv_fields(l).iter().map(|f| Cell::text(f)).collect())
-        .collect();
+    let (header, rows) = match CsvRows::new(csv.as_bytes(), 1 << 16) {
+        Ok(Some(mut table)) => {
+            let mut rows: Vec<Vec<Cell>> = Vec::new();
+            while let Ok(Some(row)) = table.next() {
+                rows.push(row.cells().map(Cell::text).collect());
+            }
+            (table.columns().to_vec(), rows)
+        }
+        _ => (Vec::new(), Vec::new()),
+    };
     let header: Vec<&str> = header.iter().map(String::as_str).collect();
     page.table(&header, &rows);
 }
@@ -224,10 +209,11 @@ mod tests {
     #[test]
     fn text_is_escaped_and_csv_quotes_are_read() {
         assert_eq!(escape("a<b & \"c\""), "a&lt;b &amp; &quot;c&quot;");
-        assert_eq!(
-            csv_fields("a,\"b, c\",\"d\"\"e\","),
-            ["a", "b, c", "d\"e", ""]
-        );
+        let mut p = Page::new("t");
+        csv_table(&mut p, "h1,h2,h3,h4\na,\"b, c\",\"d\"\"e\",\n");
+        let html = p.finish();
+        assert!(html.contains("<th>h4</th>"), "{html}");
+        assert!(html.contains("b, c") && html.contains("d&quot;e"), "{html}");
         assert_eq!(anchor("curve:fg 1"), "curve-fg-1");
         let mut p = Page::new("t<");
         p.heading(2, "x", "A & B")

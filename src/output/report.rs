@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use super::atomic::write_atomic;
 use super::html::{anchor, escape, link, Cell, Mark, Page};
 use super::plots::{curve_figure, posture_figures, render_svg, Figure};
-use super::table::csv_field;
+use super::table::CsvOut;
 use crate::validation::checks::{
     all_passed, status, CheckResult, CurveComparison, FitUse, PostureResponse,
 };
@@ -176,57 +176,67 @@ fn json(w: &mut dyn Write, value: &impl serde::Serialize) -> io::Result<()> {
 }
 
 fn write_results_csv(w: &mut dyn Write, results: &[CheckResult]) -> io::Result<()> {
-    writeln!(
-        w,
-        "id,posture,quantity,measured,target,applicable,passed,note"
-    )?;
+    let header = [
+        "id",
+        "posture",
+        "quantity",
+        "measured",
+        "target",
+        "applicable",
+        "passed",
+        "note",
+    ];
+    let mut out = CsvOut::new(w, &header)?;
     for r in results {
-        writeln!(
-            w,
-            "{},{},{},{},{},{},{},{}",
-            csv_field(&r.id),
-            csv_field(&r.posture),
-            csv_field(&r.quantity),
-            r.measured,
-            csv_field(&r.target),
-            r.applicable,
-            r.passed,
-            csv_field(&r.note)
-        )?;
+        out.row(&[
+            &r.id,
+            &r.posture,
+            &r.quantity,
+            &r.measured,
+            &r.target,
+            &r.applicable,
+            &r.passed,
+            &r.note,
+        ])?;
     }
-    Ok(())
+    out.finish()
 }
 
+/// The header of curves.csv.
+const CURVES_HEADER: &str = "id,posture,quantity,input,normalised,magnitude_ms2_rms,body_mass_kg,status,fitted,points,excluded,\
+     rms_error,relative_rms_error,goodness_of_fit,data_peak_hz,data_peak_magnitude,model_peak_hz,\
+     model_peak_magnitude,peak_frequency_error_hz,peak_magnitude_error,phase_rms_error_deg,\
+     within_range_fraction,model_mass_kg,mass_scale,rms_error_scaled,relative_rms_error_scaled,\
+     goodness_of_fit_scaled,peak_magnitude_error_scaled,within_range_fraction_scaled,source,file";
+
 fn write_curves_csv(w: &mut dyn Write, rows: &[CurveRow]) -> io::Result<()> {
-    writeln!(
-        w,
-        "id,posture,quantity,input,normalised,magnitude_ms2_rms,body_mass_kg,status,fitted,points,excluded,\
-         rms_error,relative_rms_error,goodness_of_fit,data_peak_hz,data_peak_magnitude,model_peak_hz,\
-         model_peak_magnitude,peak_frequency_error_hz,peak_magnitude_error,phase_rms_error_deg,\
-         within_range_fraction,model_mass_kg,mass_scale,rms_error_scaled,relative_rms_error_scaled,\
-         goodness_of_fit_scaled,peak_magnitude_error_scaled,within_range_fraction_scaled,source,file"
-    )?;
-    let opt = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_default();
+    let header: Vec<&str> = CURVES_HEADER.split(',').collect();
+    let mut out = CsvOut::new(w, &header)?;
     for r in rows {
-        write!(
-            w,
-            "{},{},{},{},{},{},{},{},{},",
-            csv_field(r.id),
-            csv_field(r.posture),
-            r.quantity,
-            r.input,
-            r.normalised,
-            opt(r.magnitude_ms2_rms),
-            opt(r.body_mass_kg),
-            r.status,
-            r.fitted.map(|f| f.to_string()).unwrap_or_default()
-        )?;
-        match r.metrics {
-            Some(m) => write!(
-                w,
-                "{},{},{},{},{},{},{},{},{},{},{},{},{}",
-                m.points,
-                m.excluded,
+        out.record(curve_record(r))?;
+    }
+    out.finish()
+}
+
+/// The cells of one curves.csv row (empty where a metric does not apply).
+fn curve_record(r: &CurveRow) -> Vec<String> {
+    let opt = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_default();
+    let mut cells = vec![
+        r.id.to_string(),
+        r.posture.to_string(),
+        r.quantity.to_string(),
+        r.input.to_string(),
+        r.normalised.to_string(),
+        opt(r.magnitude_ms2_rms),
+        opt(r.body_mass_kg),
+        r.status.to_string(),
+        r.fitted.map(|f| f.to_string()).unwrap_or_default(),
+    ];
+    let text = |values: &[f64]| values.iter().map(f64::to_string).collect::<Vec<_>>();
+    match r.metrics {
+        Some(m) => {
+            cells.extend([m.points.to_string(), m.excluded.to_string()]);
+            cells.extend(text(&[
                 m.rms_error,
                 m.relative_rms_error,
                 m.goodness_of_fit,
@@ -236,28 +246,27 @@ fn write_curves_csv(w: &mut dyn Write, rows: &[CurveRow]) -> io::Result<()> {
                 m.model_peak_magnitude,
                 m.peak_frequency_error_hz,
                 m.peak_magnitude_error,
-                opt(m.phase_rms_error_deg),
-                opt(m.within_range_fraction)
-            )?,
-            None => write!(w, ",,,,,,,,,,,,")?,
+            ]));
+            cells.extend([opt(m.phase_rms_error_deg), opt(m.within_range_fraction)]);
         }
-        match r.scaled {
-            Some(s) => write!(
-                w,
-                ",{},{},{},{},{},{},{}",
+        None => cells.extend(std::iter::repeat_n(String::new(), 13)),
+    }
+    match r.scaled {
+        Some(s) => {
+            cells.extend(text(&[
                 s.model_mass_kg,
                 s.factor,
                 s.metrics.rms_error,
                 s.metrics.relative_rms_error,
                 s.metrics.goodness_of_fit,
                 s.metrics.peak_magnitude_error,
-                opt(s.metrics.within_range_fraction)
-            )?,
-            None => write!(w, ",,,,,,,")?,
+            ]));
+            cells.push(opt(s.metrics.within_range_fraction));
         }
-        writeln!(w, ",{},{}", csv_field(r.source), csv_field(&r.file))?;
+        None => cells.extend(std::iter::repeat_n(String::new(), 7)),
     }
-    Ok(())
+    cells.extend([r.source.to_string(), r.file.to_string()]);
+    cells
 }
 
 /// A markdown table cell.

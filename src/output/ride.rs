@@ -16,9 +16,10 @@ use serde_json::{json, Map, Value};
 use super::atomic::write_atomic;
 use super::html::{csv_table, escape, link, Page};
 use super::plots::{render_svg, Figure, FreqAxis, Panel, Series, Style};
-use super::table::{csv_field, Num};
+use super::table::{write_records, Num, Record};
 use super::variants::{digest_of, gather, io, suffix, BatchError, ShardKind};
 use crate::batch::Shard;
+use crate::model::csv_rows::{CsvError, CsvRows};
 use crate::ride::sweep::RideMethod;
 use crate::ride::RideResult;
 
@@ -79,36 +80,33 @@ pub fn ride_json(r: &RideResult) -> Value {
 pub const CSV_HEADER: &str = "cell,road,speed_m_s,method,sensor,direction,weighting,rms_m_s2,a_w_m_s2,vdv_m_s1_75,mtvv_m_s2,crest_factor";
 
 /// The rows of one evaluated cell.
-pub fn csv_rows(cell: usize, r: &RideResult) -> Vec<String> {
+pub fn csv_rows(cell: usize, r: &RideResult) -> Vec<Record> {
     let opt = |x: Option<f64>| x.map_or(String::new(), |x| Num(x).to_string());
     r.sensors
         .iter()
         .map(|s| {
-            format!(
-                "{cell},{},{},{},{},{},{},{},{},{},{},{}",
-                csv_field(&r.road.label()),
-                Num(r.speed_m_s),
-                r.method,
-                csv_field(&s.sensor),
-                s.direction.as_str(),
-                s.weighting,
-                Num(s.rms),
-                Num(s.a_w),
+            vec![
+                cell.to_string(),
+                r.road.label(),
+                Num(r.speed_m_s).to_string(),
+                r.method.to_string(),
+                s.sensor.clone(),
+                s.direction.as_str().to_string(),
+                s.weighting.to_string(),
+                Num(s.rms).to_string(),
+                Num(s.a_w).to_string(),
                 opt(s.time.map(|t| t.vdv)),
                 opt(s.time.map(|t| t.mtvv)),
-                opt(s.time.map(|t| t.crest_factor))
-            )
+                opt(s.time.map(|t| t.crest_factor)),
+            ]
         })
         .collect()
 }
 
 /// Writes the table of `rows` (header first).
-pub fn write_csv(w: &mut dyn Write, rows: &[String]) -> std::io::Result<()> {
-    writeln!(w, "{CSV_HEADER}")?;
-    for r in rows {
-        writeln!(w, "{r}")?;
-    }
-    Ok(())
+pub fn write_csv(w: &mut dyn Write, rows: &[Record]) -> std::io::Result<()> {
+    let header: Vec<&str> = CSV_HEADER.split(',').collect();
+    write_records(w, &header, rows)
 }
 
 /// The cells of a sweep table row that the plot reads, found by their column names in [`CSV_HEADER`].
@@ -122,11 +120,10 @@ struct SweepRow<'a> {
 
 impl<'a> SweepRow<'a> {
     /// The row's cells, or None for a row that is not one of the table's (a header, a cut row).
-    fn parse(row: &'a str) -> Option<SweepRow<'a>> {
-        let cells: Vec<&str> = row.split(',').collect();
+    fn parse(row: &'a [String]) -> Option<SweepRow<'a>> {
         let cell = |name: &str| {
             let k = CSV_HEADER.split(',').position(|h| h == name)?;
-            cells.get(k).copied()
+            row.get(k).map(String::as_str)
         };
         Some(SweepRow {
             road: cell("road")?,
@@ -139,7 +136,7 @@ impl<'a> SweepRow<'a> {
 }
 
 /// a_w of `sensor`'s vertical against speed, one line per road, from table rows (as written or read).
-pub fn sweep_figure(rows: &[String], sensor: &str) -> Figure {
+pub fn sweep_figure(rows: &[Record], sensor: &str) -> Figure {
     let mut series: Vec<(String, Vec<f64>, Vec<f64>)> = Vec::new();
     for row in rows {
         let Some(r) = SweepRow::parse(row) else {
@@ -230,7 +227,7 @@ pub fn write_sweep(
     dir: &Path,
     plan: &RidePlan,
     shard: Option<Shard>,
-    rows: &[String],
+    rows: &[Record],
 ) -> Result<Vec<PathBuf>, BatchError> {
     std::fs::create_dir_all(dir).map_err(io(dir))?;
     let sfx = suffix(shard);
@@ -291,7 +288,7 @@ pub fn merge_sweep(dirs: &[PathBuf], out: &Path) -> Result<Vec<PathBuf>, BatchEr
         |sp: &RideShardPlan| serde_json::to_string(&(&sp.plan, sp.shard.n)).unwrap_or_default();
     let shards = gather(dirs, &kind, |sp: &RideShardPlan| sp.shard, key)?;
     let plan = shards[0].1.plan.clone();
-    let mut rows: Vec<(usize, String)> = Vec::new();
+    let mut rows: Vec<(usize, Record)> = Vec::new();
     for (path, sp) in &shards {
         let dir = path.parent().unwrap_or(Path::new("."));
         let csv = dir.join(format!("ride{}.csv", suffix(Some(sp.shard))));
@@ -304,28 +301,33 @@ pub fn merge_sweep(dirs: &[PathBuf], out: &Path) -> Result<Vec<PathBuf>, BatchEr
             )));
         }
         let text = std::fs::read_to_string(&csv).map_err(io(&csv))?;
-        for (line, row) in text.lines().enumerate().skip(1) {
+        let malformed = |line: u64, message: String| BatchError::Format {
+            path: csv.clone(),
+            line: line as usize,
+            message,
+        };
+        let table_error = |e: CsvError| malformed(e.line.unwrap_or(1), e.message);
+        let Some(mut table) = CsvRows::new(text.as_bytes(), 1 << 16).map_err(table_error)? else {
+            continue;
+        };
+        while let Some(row) = table.next().map_err(table_error)? {
             let cell = row
-                .split(',')
-                .next()
-                .and_then(|c| c.parse::<usize>().ok())
+                .cell(0)
+                .parse::<usize>()
+                .ok()
                 .filter(|c| c % n == k - 1 && *c < plan.cells())
-                .ok_or_else(|| BatchError::Format {
-                    path: csv.clone(),
-                    line: line + 1,
-                    message: format!("not a row of shard {k}/{n}"),
-                })?;
-            rows.push((cell, row.to_string()));
+                .ok_or_else(|| malformed(row.line, format!("not a row of shard {k}/{n}")))?;
+            rows.push((cell, row.cells().map(str::to_string).collect()));
         }
     }
     rows.sort_by_key(|r| r.0);
-    let rows: Vec<String> = rows.into_iter().map(|r| r.1).collect();
+    let rows: Vec<Record> = rows.into_iter().map(|r| r.1).collect();
     write_sweep(out, &plan, None, &rows)
 }
 
 /// The sweep's `index.html`: what was ridden, the plot inline (the SVG text of `ride.svg`) and the results
 /// table, with links to the files beside it.
-pub fn sweep_page(plan: &RidePlan, rows: &[String], svg: &str) -> String {
+pub fn sweep_page(plan: &RidePlan, rows: &[Record], svg: &str) -> String {
     let mut page = Page::new(&format!("seatdyn ride: {}", plan.posture));
     page.heading(1, "top", &format!("seatdyn ride: {}", plan.posture));
     let method = serde_json::to_string(&plan.method).unwrap_or_default();

@@ -21,12 +21,71 @@ where
     }
 }
 
-/// A CSV field: quoted (with inner quotes doubled) when it holds a comma, a quote or a newline.
-pub fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
+/// One row of a table: its cells as text.
+pub type Record = Vec<String>;
+
+/// Writes `header` then `rows` as CSV through the csv crate: cells quoted only where they must be (a
+/// comma, a quote or a line break in them), rows ended by `\n`.
+pub fn write_records(w: &mut dyn Write, header: &[&str], rows: &[Record]) -> io::Result<()> {
+    let mut out = CsvOut::new(w, header)?;
+    for r in rows {
+        out.record(r)?;
+    }
+    out.finish()
+}
+
+/// A CSV table being written through the csv crate, row by row: cells are anything displayable, quoted
+/// only where they must be, rows ended by `\n`. Dropping it without [`CsvOut::finish`] loses nothing
+/// written so far except what the csv crate still buffers, so always finish.
+pub struct CsvOut<'w> {
+    out: csv::Writer<&'w mut dyn Write>,
+    cell: String,
+}
+
+impl<'w> CsvOut<'w> {
+    /// Starts a table on `w` with its header.
+    pub fn new<S: AsRef<str>>(w: &'w mut dyn Write, header: &[S]) -> io::Result<CsvOut<'w>> {
+        let mut out = csv::WriterBuilder::new().from_writer(w);
+        out.write_record(header.iter().map(AsRef::as_ref))?;
+        Ok(CsvOut {
+            out,
+            cell: String::new(),
+        })
+    }
+
+    /// Writes one row.
+    pub fn row(&mut self, cells: &[&dyn std::fmt::Display]) -> io::Result<()> {
+        for c in cells {
+            self.cell.clear();
+            std::fmt::Write::write_fmt(&mut self.cell, format_args!("{c}"))
+                .map_err(io::Error::other)?;
+            self.out.write_field(&self.cell)?;
+        }
+        self.out.write_record(None::<&[u8]>)?;
+        Ok(())
+    }
+
+    /// Writes one row of numbers, each in its shortest exact form ([`Num`]).
+    pub fn numbers(&mut self, values: impl IntoIterator<Item = f64>) -> io::Result<()> {
+        for v in values {
+            self.cell.clear();
+            std::fmt::Write::write_fmt(&mut self.cell, format_args!("{}", Num(v)))
+                .map_err(io::Error::other)?;
+            self.out.write_field(&self.cell)?;
+        }
+        self.out.write_record(None::<&[u8]>)?;
+        Ok(())
+    }
+
+    /// Writes one row of cells given as text.
+    pub fn record<S: AsRef<[u8]>>(&mut self, cells: impl IntoIterator<Item = S>) -> io::Result<()> {
+        self.out.write_record(cells)?;
+        Ok(())
+    }
+
+    /// Flushes the table to its writer.
+    pub fn finish(mut self) -> io::Result<()> {
+        self.out.flush()
     }
 }
 

@@ -3,6 +3,7 @@
 
 use std::io::{self, Write};
 
+use super::table::CsvOut;
 use crate::exposure::third_octave::BandLevel;
 
 /// Writes band levels of several signals as CSV: `band,centre_hz,lower_hz,upper_hz,<name>...` (m/s²).
@@ -11,24 +12,24 @@ pub fn write_csv(
     names: &[String],
     spectra: &[Vec<BandLevel>],
 ) -> io::Result<()> {
-    write!(out, "band,centre_hz,lower_hz,upper_hz")?;
-    for name in names {
-        write!(out, ",{name}_rms")?;
-    }
-    writeln!(out)?;
+    let header: Vec<String> = ["band", "centre_hz", "lower_hz", "upper_hz"]
+        .into_iter()
+        .map(str::to_string)
+        .chain(names.iter().map(|n| format!("{n}_rms")))
+        .collect();
+    let mut out = CsvOut::new(out, &header)?;
     let Some(first) = spectra.first() else {
-        return Ok(());
+        return out.finish();
     };
     for (i, level) in first.iter().enumerate() {
-        write!(
-            out,
-            "{},{:.6},{:.6},{:.6}",
-            level.band, level.centre_hz, level.lower_hz, level.upper_hz
-        )?;
-        for spectrum in spectra {
-            write!(out, ",{:.6e}", spectrum[i].rms)?;
-        }
-        writeln!(out)?;
+        let band = [
+            level.band.to_string(),
+            format!("{:.6}", level.centre_hz),
+            format!("{:.6}", level.lower_hz),
+            format!("{:.6}", level.upper_hz),
+        ];
+        let rms = spectra.iter().map(|s| format!("{:.6e}", s[i].rms));
+        out.record(band.into_iter().chain(rms))?;
     }
-    Ok(())
+    out.finish()
 }

@@ -6,7 +6,7 @@
 
 use std::io::{self, Write};
 
-use super::table::Num;
+use super::table::CsvOut;
 use crate::analysis::time::trajectory::{signal_names, signal_values, Sample, Trajectory};
 use crate::model::Model;
 
@@ -20,25 +20,23 @@ pub fn write_trajectory_csv(
     for s in &traj.samples {
         csv.row(s)?;
     }
-    Ok(())
+    csv.finish()
 }
 
 /// A simulation table being written: the header on [`TrajectoryCsv::start`], then one line per sample.
 pub struct TrajectoryCsv<'a> {
-    out: &'a mut dyn Write,
+    out: CsvOut<'a>,
     values: Vec<f64>,
 }
 
 impl<'a> TrajectoryCsv<'a> {
     /// Writes the header of `model`'s table to `out`.
     pub fn start(model: &Model, out: &'a mut dyn Write) -> io::Result<Self> {
-        write!(out, "time_s")?;
-        for name in signal_names(model) {
-            write!(out, ",{name}")?;
-        }
-        writeln!(out)?;
+        let header: Vec<String> = std::iter::once("time_s".to_string())
+            .chain(signal_names(model))
+            .collect();
         Ok(TrajectoryCsv {
-            out,
+            out: CsvOut::new(out, &header)?,
             values: Vec::new(),
         })
     }
@@ -46,10 +44,12 @@ impl<'a> TrajectoryCsv<'a> {
     /// Writes the line of one sample.
     pub fn row(&mut self, s: &Sample) -> io::Result<()> {
         signal_values(s, &mut self.values);
-        write!(self.out, "{}", Num(s.t))?;
-        for v in &self.values {
-            write!(self.out, ",{}", Num(*v))?;
-        }
-        writeln!(self.out)
+        self.out
+            .numbers(std::iter::once(s.t).chain(self.values.iter().copied()))
+    }
+
+    /// Flushes the table: call it after the last row.
+    pub fn finish(self) -> io::Result<()> {
+        self.out.finish()
     }
 }

@@ -11,7 +11,9 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::atomic::write_atomic;
+use super::table::CsvOut;
 use crate::batch::{Plan, Shard};
+use crate::model::csv_rows::{CsvError, CsvRows};
 use crate::validation::sensitivity::{summarise, CheckRow, ParameterRow};
 
 /// A shard's plan file: the study's plan and which shard this is.
@@ -106,22 +108,33 @@ pub fn write(
         Ok::<(), BatchError>(())
     };
     put(format!("variants{sfx}.csv"), &|w| {
-        writeln!(w, "variant,posture,check,measured,applicable,passed")?;
+        let header = [
+            "variant",
+            "posture",
+            "check",
+            "measured",
+            "applicable",
+            "passed",
+        ];
+        let mut out = CsvOut::new(w, &header)?;
         for c in checks {
-            writeln!(
-                w,
-                "{},{},{},{},{},{}",
-                c.variant, c.posture, c.id, c.measured, c.applicable, c.passed
-            )?;
+            out.row(&[
+                &c.variant,
+                &c.posture,
+                &c.id,
+                &c.measured,
+                &c.applicable,
+                &c.passed,
+            ])?;
         }
-        Ok(())
+        out.finish()
     })?;
     put(format!("parameters{sfx}.csv"), &|w| {
-        writeln!(w, "variant,posture,parameter,value")?;
+        let mut out = CsvOut::new(w, &["variant", "posture", "parameter", "value"])?;
         for p in params {
-            writeln!(w, "{},{},{},{}", p.variant, p.posture, p.path, p.value)?;
+            out.row(&[&p.variant, &p.posture, &p.path, &p.value])?;
         }
-        Ok(())
+        out.finish()
     })?;
     match shard {
         Some(s) => {
@@ -161,24 +174,41 @@ fn write_summaries(
 ) -> Result<(), BatchError> {
     let summaries = summarise(checks, params);
     put("summary.csv".into(), &|w| {
-        writeln!(w, "check,posture,n,pass_rate,mean,std,p05,p50,p95")?;
+        let header = [
+            "check",
+            "posture",
+            "n",
+            "pass_rate",
+            "mean",
+            "std",
+            "p05",
+            "p50",
+            "p95",
+        ];
+        let mut out = CsvOut::new(w, &header)?;
         for s in &summaries {
-            writeln!(
-                w,
-                "{},{},{},{},{},{},{},{},{}",
-                s.id, s.posture, s.n, s.pass_rate, s.mean, s.std, s.p05, s.p50, s.p95
-            )?;
+            out.row(&[
+                &s.id,
+                &s.posture,
+                &s.n,
+                &s.pass_rate,
+                &s.mean,
+                &s.std,
+                &s.p05,
+                &s.p50,
+                &s.p95,
+            ])?;
         }
-        Ok(())
+        out.finish()
     })?;
     put("sensitivity.csv".into(), &|w| {
-        writeln!(w, "check,posture,parameter,correlation")?;
+        let mut out = CsvOut::new(w, &["check", "posture", "parameter", "correlation"])?;
         for s in &summaries {
             for (p, r) in &s.correlations {
-                writeln!(w, "{},{},{},{}", s.id, s.posture, p, r)?;
+                out.row(&[&s.id, &s.posture, p, r])?;
             }
         }
-        Ok(())
+        out.finish()
     })
 }
 
@@ -376,32 +406,28 @@ fn complete(
 
 fn read_rows(path: &Path, header: &str) -> Result<Vec<(usize, Vec<String>)>, BatchError> {
     let text = std::fs::read_to_string(path).map_err(io(path))?;
-    let mut lines = text.lines().enumerate();
-    match lines.next() {
-        Some((_, h)) if h.trim() == header => {}
-        _ => {
-            return Err(BatchError::Format {
-                path: path.into(),
-                line: 1,
-                message: format!("expected the header `{header}`"),
-            })
-        }
-    }
+    let malformed = |line: u64, message: String| BatchError::Format {
+        path: path.into(),
+        line: line as usize,
+        message,
+    };
+    let table = |e: CsvError| malformed(e.line.unwrap_or(1), e.message);
+    let mut rows = match CsvRows::new(text.as_bytes(), 1 << 16).map_err(table)? {
+        Some(r) if r.columns().join(",") == header => r,
+        _ => return Err(malformed(1, format!("expected the header `{header}`"))),
+    };
     let cols = header.split(',').count();
-    lines
-        .filter(|(_, l)| !l.trim().is_empty())
-        .map(|(i, l)| {
-            let f: Vec<String> = l.split(',').map(str::to_string).collect();
-            if f.len() != cols {
-                return Err(BatchError::Format {
-                    path: path.into(),
-                    line: i + 1,
-                    message: format!("{} fields, expected {cols}", f.len()),
-                });
-            }
-            Ok((i + 1, f))
-        })
-        .collect()
+    let mut out = Vec::new();
+    while let Some(row) = rows.next().map_err(table)? {
+        if row.len() != cols {
+            return Err(malformed(
+                row.line,
+                format!("{} fields, expected {cols}", row.len()),
+            ));
+        }
+        out.push((row.line as usize, row.cells().map(str::to_string).collect()));
+    }
+    Ok(out)
 }
 
 fn parse<T: std::str::FromStr>(path: &Path, line: usize, s: &str) -> Result<T, BatchError> {

@@ -9,6 +9,7 @@ use crate::analysis::{frequency_response, linearise, modes, FrfError, Method};
 use crate::exposure::seat::{seat_from_frf, SeatError};
 use crate::exposure::weighting::Weighting;
 use crate::mechanics::System;
+use crate::model::csv_rows::{CsvError, CsvRows};
 use crate::model::{Direction, Family, InputId, LoadError, QuantityId};
 use crate::validation::checks::grid;
 use crate::validation::features::{features_of, FeatureError, Features};
@@ -46,22 +47,28 @@ impl Spectrum {
         let hint = "a spectrum is CSV: the header `frequency_hz,psd_m2s4_per_hz`, then rows \
                     `f,G` with f > 0 strictly increasing (Hz) and G ≥ 0 ((m/s²)²/Hz)";
         let err = |line: usize, msg: String| LoadError::at(path, Some(line), None, msg).hint(hint);
-        let mut rows = text
-            .lines()
-            .enumerate()
-            .map(|(i, l)| (i + 1, l.trim()))
-            .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
-        match rows.next() {
-            Some((_, h)) if h.replace(' ', "") == "frequency_hz,psd_m2s4_per_hz" => {}
-            Some((n, h)) => return Err(err(n, format!("unexpected header `{h}`"))),
+        let table_error = |e: CsvError| err(e.line.unwrap_or(1) as usize, e.message);
+        let mut rows = match CsvRows::new(text.as_bytes(), 1 << 16).map_err(table_error)? {
+            Some(r) if r.columns() == ["frequency_hz", "psd_m2s4_per_hz"] => r,
+            Some(r) => {
+                let h = r.columns().join(",");
+                return Err(err(
+                    r.header_line() as usize,
+                    format!("unexpected header `{h}`"),
+                ));
+            }
             None => return Err(err(1, "the spectrum is empty".into())),
-        }
+        };
         let (mut frequencies_hz, mut psd) = (Vec::new(), Vec::new());
-        for (n, l) in rows {
-            let v: Vec<Option<f64>> = l.split(',').map(|x| x.trim().parse().ok()).collect();
+        while let Some(row) = rows.next().map_err(table_error)? {
+            let n = row.line as usize;
+            let v: Vec<Option<f64>> = row.cells().map(|x| x.parse().ok()).collect();
             let (f, g) = match v[..] {
                 [Some(f), Some(g)] => (f, g),
-                _ => return Err(err(n, format!("`{l}` is not two numbers `f,G`"))),
+                _ => {
+                    let l = row.cells().collect::<Vec<_>>().join(",");
+                    return Err(err(n, format!("`{l}` is not two numbers `f,G`")));
+                }
             };
             let last = frequencies_hz.last().copied().unwrap_or(0.0);
             if !(f.is_finite() && f > last) {

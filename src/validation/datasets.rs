@@ -21,6 +21,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::analysis::linear::eigen::C64;
 use crate::analysis::Frf;
+use crate::model::csv_rows::{CsvError, CsvRows};
 use crate::model::{Family, InputId, LoadError, QuantityId};
 use crate::validation::peak::parabolic_peak;
 
@@ -479,27 +480,48 @@ struct Curve {
     layout: CsvLayout,
 }
 
-/// Numbered content lines: byte-order mark, blank lines and `#` comments removed.
-fn content_lines(text: &str) -> Vec<(usize, &str)> {
-    text.trim_start_matches('\u{feff}')
+/// The rows' cells with their line numbers, read by the csv crate (byte-order mark, blank lines and `#`
+/// comments skipped). WebPlotDigitizer in a decimal-comma locale separates columns with `;` and writes
+/// `1,5`: a file whose first row holds a `;` is read with `;` between cells and commas as decimal points.
+fn content_rows(path: &Path, text: &str) -> Result<Cells, LoadError> {
+    let first = text
         .lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.trim()))
-        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'))
-        .collect()
+        .map(str::trim)
+        .find(|l| !l.is_empty() && !l.starts_with('#'))
+        .unwrap_or("");
+    let decimal_comma = first.contains(';');
+    let located = |e: CsvError| {
+        let error = LoadError::at(path, e.line.map(|l| l as usize), None, e.message);
+        match e.hint {
+            Some(h) => error.hint(h),
+            None => error,
+        }
+    };
+    let delimiter = if decimal_comma { b';' } else { b',' };
+    let Some(mut table) =
+        CsvRows::with_delimiter(text.as_bytes(), 1 << 16, delimiter).map_err(located)?
+    else {
+        return Ok(Vec::new());
+    };
+    let cells = |c: &str| {
+        if decimal_comma {
+            c.replace(',', ".")
+        } else {
+            c.to_string()
+        }
+    };
+    let mut rows = vec![(
+        table.header_line() as usize,
+        table.columns().iter().map(|c| cells(c)).collect(),
+    )];
+    while let Some(row) = table.next().map_err(located)? {
+        rows.push((row.line as usize, row.cells().map(cells).collect()));
+    }
+    Ok(rows)
 }
 
-/// Cells of a line. WebPlotDigitizer in a decimal-comma locale separates columns with `;` and writes
-/// `1,5`: such lines are split at `;` and their commas read as decimal points.
-fn cells(line: &str) -> Vec<String> {
-    if line.contains(';') {
-        line.split(';')
-            .map(|c| c.trim().replace(',', "."))
-            .collect()
-    } else {
-        line.split(',').map(|c| c.trim().to_string()).collect()
-    }
-}
+/// Numbered rows of cells.
+type Cells = Vec<(usize, Vec<String>)>;
 
 fn number(path: &Path, line: usize, cell: &str, column: &str) -> Result<f64, LoadError> {
     cell.parse::<f64>().map_err(|_| {
@@ -514,20 +536,19 @@ fn number(path: &Path, line: usize, cell: &str, column: &str) -> Result<f64, Loa
 }
 
 fn parse_csv(path: &Path, text: &str, wpd_dataset: Option<&str>) -> Result<Curve, LoadError> {
-    let lines = content_lines(text);
-    let Some(&(_, first)) = lines.first() else {
+    let lines = content_rows(path, text)?;
+    let Some((_, head)) = lines.first() else {
         return Err(LoadError::at(path, Some(1), None, "the file has no data")
             .hint("seatdyn's layout: a header `frequency_hz,magnitude[,phase_deg][,lower,upper]` then one row per frequency"));
     };
-    let head = cells(first);
     if head[0].eq_ignore_ascii_case("frequency_hz") {
         return parse_seatdyn(path, &lines);
     }
     if head.iter().all(|c| c.parse::<f64>().is_ok()) {
         // A single WebPlotDigitizer dataset: x (frequency), y (magnitude).
         let mut rows = Vec::new();
-        for &(line, l) in &lines {
-            let c = cells(l);
+        for (line, c) in &lines {
+            let line = *line;
             if c.len() != 2 {
                 return Err(LoadError::at(path, Some(line), None, format!("{} cells, expected 2 (x, y)", c.len()))
                     .hint(
@@ -559,9 +580,9 @@ const OPTIONAL_COLUMNS: [&str; 3] = ["phase_deg", "lower", "upper"];
 
 /// seatdyn's layout: the header `frequency_hz,magnitude[,phase_deg][,lower,upper]` (the optional columns
 /// in any order), then one row per frequency.
-fn parse_seatdyn(path: &Path, lines: &[(usize, &str)]) -> Result<Curve, LoadError> {
-    let (first_line, first) = lines[0];
-    let names = cells(first);
+fn parse_seatdyn(path: &Path, lines: &[(usize, Vec<String>)]) -> Result<Curve, LoadError> {
+    let (first_line, names) = (lines[0].0, &lines[0].1);
+    let first = names.join(",");
     let column = |n: &str| names.iter().position(|c| c == n);
     let hint = "the header is `frequency_hz,magnitude`, then optionally `phase_deg` and the range columns \
                 `lower,upper` (both or neither), e.g. `frequency_hz,magnitude,lower,upper`";
@@ -586,8 +607,8 @@ fn parse_seatdyn(path: &Path, lines: &[(usize, &str)]) -> Result<Curve, LoadErro
         ));
     }
     let mut rows = Vec::new();
-    for &(line, l) in &lines[1..] {
-        let c = cells(l);
+    for (line, c) in &lines[1..] {
+        let line = *line;
         if c.len() != names.len() {
             return Err(LoadError::at(
                 path,
@@ -599,7 +620,7 @@ fn parse_seatdyn(path: &Path, lines: &[(usize, &str)]) -> Result<Curve, LoadErro
         }
         let v = c
             .iter()
-            .zip(&names)
+            .zip(names)
             .map(|(c, n)| number(path, line, c, n))
             .collect::<Result<Vec<_>, _>>()?;
         let get = |k: Option<usize>| k.map_or(f64::NAN, |k| v[k]);
@@ -623,10 +644,10 @@ fn parse_seatdyn(path: &Path, lines: &[(usize, &str)]) -> Result<Curve, LoadErro
 /// WebPlotDigitizer "Export All Data": names row, axis-label row, then values.
 fn parse_wpd_multi(
     path: &Path,
-    lines: &[(usize, &str)],
+    lines: &[(usize, Vec<String>)],
     wanted: Option<&str>,
 ) -> Result<Curve, LoadError> {
-    let (name_line, names) = (lines[0].0, cells(lines[0].1));
+    let (name_line, names) = (lines[0].0, &lines[0].1);
     let starts: Vec<usize> = (0..names.len()).filter(|&i| !names[i].is_empty()).collect();
     let list = starts
         .iter()
@@ -661,11 +682,11 @@ fn parse_wpd_multi(
             .hint("name the one to use with `wpd_dataset: <name>` in the sidecar"))
         }
     };
-    let Some(&(label_line, labels)) = lines.get(1) else {
+    let Some((label_line, labels)) = lines.get(1) else {
         return Err(LoadError::at(path, Some(name_line), None, "no axis-label row after the dataset names")
             .hint("a WebPlotDigitizer \"Export All Data\" file has a names row, a row `X,Y,...`, then values"));
     };
-    let labels = cells(labels);
+    let label_line = *label_line;
     let end = starts
         .iter()
         .copied()
@@ -686,8 +707,8 @@ fn parse_wpd_multi(
     }
     let mut rows = Vec::new();
     let mut ended: Option<usize> = None;
-    for &(line, l) in &lines[2..] {
-        let c = cells(l);
+    for (line, c) in &lines[2..] {
+        let line = *line;
         let cell = |k: usize| c.get(start + k).map(String::as_str).unwrap_or("");
         match (cell(0), cell(1)) {
             ("", "") => ended = ended.or(Some(line)),

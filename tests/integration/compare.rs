@@ -77,13 +77,12 @@ fn rows_agree_with_the_frf_and_the_modes() {
             assert_eq!(*load, expect, "{rel} {name}");
         }
         // One cell per header column; the missing steering wheel is blank.
-        let line = csv_row(&row);
-        assert_eq!(
-            line.split(',').count(),
-            header().split(',').count(),
-            "{line}"
+        let cells = csv_row(&row);
+        assert_eq!(cells.len(), header().len(), "{cells:?}");
+        assert!(
+            cells.windows(2).any(|w| w[0].is_empty() && w[1].is_empty()),
+            "{cells:?}"
         );
-        assert!(line.contains(",,,"), "{line}");
     }
 }
 
@@ -182,7 +181,7 @@ fn the_command_writes_one_row_per_posture_and_the_plot() {
     let text = std::fs::read_to_string(&csv).unwrap();
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(lines.len(), 3);
-    assert_eq!(lines[0], header());
+    assert_eq!(lines[0], header().join(","));
     assert!(lines[1].starts_with("example-upright,") && lines[2].starts_with("branched-test,"));
     assert!(std::fs::read_to_string(&svg)
         .unwrap()

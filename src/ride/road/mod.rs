@@ -183,10 +183,9 @@ fn parse_polyline(rest: &str) -> Result<RoadSpec, Malformed> {
     profile::parse_profile_csv(&text)
         .map(RoadSpec::Profile)
         .map_err(|e| {
-            Malformed(if e.line > 1 {
-                format!("point {}: {}", e.line - 1, e.message)
-            } else {
-                e.message
+            Malformed(match e.line {
+                Some(line) if line > 1 => format!("point {}: {}", line - 1, e.message),
+                _ => e.message,
             })
         })
 }

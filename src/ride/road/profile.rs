@@ -2,6 +2,7 @@
 //! axle at t = 0), with its first and second derivatives along the road, so a wheel at speed v sees
 //! u = z, u̇ = v z′, ü = v² z″.
 
+use crate::model::csv_rows::CsvRows;
 use std::path::{Path, PathBuf};
 
 use std::f64::consts::PI;
@@ -152,48 +153,37 @@ pub fn read_profile_csv(path: &Path) -> Result<Profile, ProfileError> {
         hint: CSV_HINT.into(),
     };
     let text = std::fs::read_to_string(path).map_err(|e| err(0, format!("cannot read: {e}")))?;
-    parse_profile_csv(&text).map_err(|e| err(e.line, e.message))
+    parse_profile_csv(&text).map_err(|e| err(e.line.unwrap_or(0) as usize, e.message))
 }
 
-/// What is wrong on one line of a profile's text (1-based; 0: the file as a whole).
-#[derive(Debug, Clone, PartialEq)]
-pub struct LineError {
-    /// The line.
-    pub line: usize,
-    /// What is wrong there.
-    pub message: String,
-}
-
-impl LineError {
-    fn at(line: usize, message: String) -> LineError {
-        LineError { line, message }
-    }
-}
+/// What is wrong on one line of a profile's text (None: the file as a whole).
+pub use crate::model::csv_rows::CsvError as LineError;
 
 /// Parses the text of a profile CSV.
 pub fn parse_profile_csv(text: &str) -> Result<Profile, LineError> {
-    let mut rows = text
-        .lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.trim().trim_start_matches('\u{feff}')))
-        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
-    let (hline, header) = rows
-        .next()
-        .ok_or(LineError::at(0, "the file holds no header".to_string()))?;
-    let cols: Vec<&str> = header.split(',').map(str::trim).collect();
-    if cols != ["distance_m", "elevation_m"] {
+    let whole = |message: String| LineError {
+        line: None,
+        message,
+        hint: None,
+    };
+    let mut rows = CsvRows::new(text.as_bytes(), 1 << 16)?
+        .ok_or_else(|| whole("the file holds no header".to_string()))?;
+    if rows.columns() != ["distance_m", "elevation_m"] {
         return Err(LineError::at(
-            hline,
-            format!("the header is `{header}`, not `distance_m,elevation_m`"),
+            rows.header_line(),
+            format!(
+                "the header is `{}`, not `distance_m,elevation_m`",
+                rows.columns().join(",")
+            ),
         ));
     }
     let mut points: Vec<(f64, f64)> = Vec::new();
-    for (line, row) in rows {
-        let cells: Vec<&str> = row.split(',').map(str::trim).collect();
-        if cells.len() != 2 {
+    while let Some(row) = rows.next()? {
+        let line = row.line;
+        if row.len() != 2 {
             return Err(LineError::at(
                 line,
-                format!("{} cells where 2 are expected", cells.len()),
+                format!("{} cells where 2 are expected", row.len()),
             ));
         }
         let num = |c: &str, what: &str| -> Result<f64, LineError> {
@@ -205,7 +195,10 @@ pub fn parse_profile_csv(text: &str) -> Result<Profile, LineError> {
                     format!("{what} `{c}` is not a finite number"),
                 ))
         };
-        let (s, z) = (num(cells[0], "distance")?, num(cells[1], "elevation")?);
+        let (s, z) = (
+            num(row.cell(0), "distance")?,
+            num(row.cell(1), "elevation")?,
+        );
         if let Some(&(prev, _)) = points.last() {
             if s <= prev {
                 return Err(LineError::at(
@@ -217,10 +210,10 @@ pub fn parse_profile_csv(text: &str) -> Result<Profile, LineError> {
         points.push((s, z));
     }
     if points.len() < 2 {
-        return Err(LineError::at(
-            0,
-            format!("{} points; a profile needs at least 2", points.len()),
-        ));
+        return Err(whole(format!(
+            "{} points; a profile needs at least 2",
+            points.len()
+        )));
     }
     Ok(Profile::Polyline { points })
 }
@@ -273,10 +266,10 @@ mod tests {
             0.005
         );
         let e = parse_profile_csv("distance_m,elevation_m\n0,0\n0,1\n").unwrap_err();
-        assert_eq!(e.line, 3, "{e:?}");
+        assert_eq!(e.line, Some(3), "{e:?}");
         let e = parse_profile_csv("# measured\ns,z\n").unwrap_err();
-        assert_eq!(e.line, 2, "{e:?}");
+        assert_eq!(e.line, Some(2), "{e:?}");
         let e = parse_profile_csv("distance_m,elevation_m\n0,abc\n").unwrap_err();
-        assert!(e.line == 2 && e.message.contains("abc"), "{e:?}");
+        assert!(e.line == Some(2) && e.message.contains("abc"), "{e:?}");
     }
 }
