@@ -1,4 +1,4 @@
-# Joint fit of the 14-DoF occupant (models/occupant-14dof-male.urdf) in four postures to the curve datasets
+# Joint fit of the 14-DoF occupant (models/occupant-14dof-male.urdf) in five postures to the curve datasets
 # of data/biodynamics/curves (docs/fit.md, "Joint fits"). Run:
 #   seatdyn fit --spec models/fits/occupant-joint.yaml --output-dir target/fits/occupant-joint
 # Paths are relative to this file. To change the parameter list (e.g. when new tissue elements land), edit
@@ -11,6 +11,7 @@ postures:
   - ../../postures/erect-no-backrest.yaml
   - ../../postures/normal-no-backrest.yaml
   - ../../postures/normal-backrest-vertical.yaml
+  - ../../postures/normal-backrest-12.yaml
   - ../../postures/normal-backrest-20.yaml
 
 # Set in every posture that has the path. The tissue contacts are standard-linear-solid chains
@@ -22,13 +23,13 @@ shared:
     bounds: [2.0e4, 1.5e5]
     source: "ASSUMED range spanning published buttock vertical stiffness: Cho & Yoon 2001 36 kN/m (Liang & Chiang 2008 Table 4), Wei & Griffin 1998 42.9 kN/m, Liang & Chiang 2008 Table 5 kv2 151.6 kN/m"
   - path: couplings.ischial.normal.damping
-    bounds: [200, 1.0e4]
-    source: "ASSUMED range spanning Wei & Griffin 1998 721 N s/m and Liang & Chiang 2008 Table 5 cv1 8010 N s/m"
+    bounds: [50, 1.0e4]
+    source: "ASSUMED range spanning Wei & Griffin 1998 721 N s/m and Liang & Chiang 2008 Table 5 cv1 8010 N s/m, down to 50 N s/m (issue 23): a nearly elastic element whose damping sits in the series arm is a standard linear solid, whose impedance stays finite at high frequency"
   - path: couplings.thigh.normal.stiffness
     bounds: [1.0e4, 1.5e5]
     source: "ASSUMED range spanning Liang & Chiang 2008 Table 5 kv1 16.7 kN/m and Cho & Yoon 2001 kv1 36 kN/m (Table 4)"
   - path: couplings.thigh.normal.damping
-    bounds: [50, 1.0e4]
+    bounds: [20, 1.0e4]
     source: "ASSUMED range spanning Wei & Griffin 1998 721 N s/m and Liang & Chiang 2008 Table 5 cv1 8010 N s/m"
   - path: [couplings.ischial.normal.series.damping, couplings.thigh.normal.series.damping]
     bounds: [2.0e3, 2.0e5]
@@ -54,24 +55,32 @@ shared:
   - path: [joints.neck.stiffness, joints.head.stiffness]
     bounds: [50, 3000]
     source: "ASSUMED range spanning Liang & Chiang 2008 Table 5 kR4 915 N m/rad (C7) and the occupant's 300 N m/rad"
-  - path: [couplings.lumbar_back.shear.series.damping, couplings.thoracic_back.shear.series.damping]
-    bounds: [20, 2.0e4]
-    source: "ASSUMED: the viscous slip interface of the back on the backrest, from creeping at every frequency to sticking above 0.5 Hz"
+  # The back on the backrest (issue 23; models/tools/occupant.py): two contacts in parallel, each half of a
+  # published whole-back contact; friction mu 0.4 (Lamsal & Bush 2024) is not fitted.
   - path: [couplings.lumbar_back.normal.stiffness, couplings.thoracic_back.normal.stiffness]
-    bounds: [2.0e3, 1.0e5]
-    source: "ASSUMED range spanning back-backrest stiffness of Liang & Chiang 2008 Table 5 kh3 17.2 kN/m, kh5 25 kN/m and Cho & Yoon 2001 kh3 20.2 kN/m"
+    bounds: [6.55e3, 1.365e4]
+    source: "half of Cho & Yoon 2001 kh3 20.2 +/- 7.1 kN/m (mean +/- SD, Liang & Chiang 2008 Table 4) per contact; spans half of Liang & Chiang 2008 Table 5 kh3 17.2 kN/m"
+  - path: [couplings.lumbar_back.shear.stiffness, couplings.thoracic_back.shear.stiffness]
+    bounds: [750, 1.0e4]
+    source: "ASSUMED: from half of Cho & Yoon 2001 / Liang & Chiang 2008 kv3 2.3 - 0.8 kN/m (the whole back's shear along the backrest, fitted in those models) up to 10 kN/m, the tissue's shear stiffness below its normal stiffness (the range above)"
+  - path: [couplings.lumbar_back.shear.series.slip_velocity, couplings.thoracic_back.shear.series.slip_velocity]
+    bounds: [1.0e-3, 1.0]
+    source: "ASSUMED: the friction law's slip velocity v_s, from 1 mm/s (sticking at every vibration the validation uses) to 1 m/s (slipping at all of them)"
 
 # The cost: weight x (relative rms of |H| over the dataset's points in 0.5-20 Hz)^2, plus range x (relative rms
 # of |H| outside [lower, upper])^2. AM datasets with body_mass_kg are compared with the model mass-scaled.
 # Fitted: the seat-to-head transmissibility of the erect posture (Boileau et al.) and the apparent masses of the
-# normal posture with and without a vertical backrest (Wang et al.), plus the static apparent mass everywhere.
+# normal posture without a backrest, with a vertical one and with one inclined 12 deg (Wang et al., NVF, BVF,
+# BIF; BIF since issue 23), plus the static apparent mass everywhere.
 terms:
   - {posture: erect-no-backrest, dataset: ../../data/biodynamics/curves/boileau-wu-rakheja-1998-idealised-stht.csv, weight: 1, range: 1}
   - {posture: normal-no-backrest, dataset: ../../data/biodynamics/curves/wang-rakheja-boileau-2004-nvf-am.csv, weight: 1}
   - {posture: normal-backrest-vertical, dataset: ../../data/biodynamics/curves/wang-rakheja-boileau-2004-bvf-am.csv, weight: 1}
+  - {posture: normal-backrest-12, dataset: ../../data/biodynamics/curves/wang-rakheja-boileau-2004-bif-am.csv, weight: 1}
   - {posture: erect-no-backrest, target: am_static, weight: 1}
   - {posture: normal-no-backrest, target: am_static, weight: 1}
   - {posture: normal-backrest-vertical, target: am_static, weight: 1}
+  - {posture: normal-backrest-12, target: am_static, weight: 1}
   - {posture: normal-backrest-20, target: am_static, weight: 1}
 
 # Evaluated before and after, never in the cost: the apparent mass of the erect posture (Boileau et al.), a

@@ -212,8 +212,8 @@ def fitted_values(path):
 
 F = fitted_values("models/fits/occupant-joint.fitted.csv")
 JOINT_FIT = ("FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources "
-             "in that file; the values in models/fits/occupant-joint.fitted.csv, fitted before the softening search "
-             "and the feet's law; models/README.md)")
+             "in that file; the values in models/fits/occupant-joint.fitted.csv, refitted in issue 23 with the "
+             "softening search's laws and the backrest's friction in place; models/README.md)")
 JOINTS = {
     "lumbar_axial": (F["joints.lumbar_axial.stiffness"], 1.2e3, "stiffness " + JOINT_FIT + "; damping ASSUMED"),
     "lumbar":       (F["joints.lumbar.stiffness;joints.thoracic.stiffness"], 40.0, "stiffness " + JOINT_FIT + " (tied to thoracic; above the trunk's gravity stiffness m g l ~ 100 N m/rad); damping ASSUMED"),
@@ -229,6 +229,32 @@ JOINTS = {
     "uterus_x":     (None, None, "ASSUMED: same natural frequency and damping ratio as the viscera on visc_x (k, c scaled by mass)"),
     "uterus_z":     (None, None, "ASSUMED: same natural frequency and damping ratio as the viscera on visc_z (k, c scaled by mass)"),
 }
+# The back on the backrest (issue 23): two contacts in parallel (lumbar and thoracic), each taking half of a
+# published whole-back contact. Normal to the backrest, back tissue: Liang & Chiang (2008) Table 5 kh3 17.2 kN/m,
+# ch3 334.5 N s/m; Cho & Yoon (2001) kh3 20.2 +/- 7.1 kN/m, ch3 446 +/- 165.4 N s/m (Liang & Chiang 2008
+# Table 4). The stiffness is FITTED inside half of Cho & Yoon's mean +/- SD; the damping is half the mean of
+# the two published values (ch3: (334.5 + 446) / 2 / 2 = 195 N s/m per contact). Along the backrest: the
+# tissue's shear element (stiffness FITTED, bounds in models/fits/occupant-joint.yaml; the published kv3 is
+# 2.3 +/- 0.8 kN/m for the whole back) in series with friction on the backrest's surface (see CONTACT_LAWS).
+_BACK_KN_KEY = "couplings.lumbar_back.normal.stiffness;couplings.thoracic_back.normal.stiffness"
+_BACK_KT_KEY = "couplings.lumbar_back.shear.stiffness;couplings.thoracic_back.shear.stiffness"
+_BACK_VS_KEY = ("couplings.lumbar_back.shear.series.slip_velocity;"
+                "couplings.thoracic_back.shear.series.slip_velocity")
+BACK_KN = F.get(_BACK_KN_KEY, 1.0e4)
+BACK_CN = 0.5 * (334.5 + 446.0) / 2.0
+BACK_KT = F.get(_BACK_KT_KEY, 5.0e3)
+BACK_CT = 1.0e2
+BACK_NOTE = ("normal stiffness " + JOINT_FIT + " (tied to thoracic_back; bounds: half of Cho & Yoon 2001 kh3 "
+             "20.2 +/- 7.1 kN/m, Liang & Chiang 2008 Table 4); normal damping: half the mean of Liang & Chiang 2008 "
+             "Table 5 ch3 334.5 and Cho & Yoon 2001 ch3 446 N s/m; shear (back tissue along the backrest) stiffness "
+             + JOINT_FIT + " (tied), its damping ASSUMED")
+# Friction of clothing on the backrest's cover: mu 0.336-0.448 measured in vivo for pant fabrics on an office
+# seat cover, 0.503-0.572 on vinyl (Lamsal & Bush 2024, Experimental Techniques, doi:10.1007/s40799-024-00733-w,
+# abstract); 0.4 is inside the office-cover range. Its slip velocity v_s (the regularisation of
+# f = mu N tanh(v / v_s)) is FITTED.
+BACK_MU = 0.4
+BACK_VS = F.get(_BACK_VS_KEY, 0.01)
+
 # Contacts: normal, shear (stiffness, damping) and provenance.
 CONTACTS = {
     "ischial": ((F["couplings.ischial.normal.stiffness"], F["couplings.ischial.normal.damping"]), (2.0e4, 400.0),
@@ -236,16 +262,15 @@ CONTACTS = {
                 "42.9 kN/m, 721 N s/m); shear ASSUMED"),
     "thigh": ((F["couplings.thigh.normal.stiffness"], F["couplings.thigh.normal.damping"]), (1.0e4, 200.0), "normal k1, c1: " + JOINT_FIT + "; shear ASSUMED"),
     "feet": ((1.0e5, 1.0e3), (5.0e4, 5.0e2), "ASSUMED (upper end of the soft-tissue range; _K1_FEET below)"),
-    "lumbar_back": ((F["couplings.lumbar_back.normal.stiffness;couplings.thoracic_back.normal.stiffness"], 4.0e2), (5.0e3, 1.0e2),
-                    "normal stiffness " + JOINT_FIT + " (tied to thoracic_back); damping and shear ASSUMED"),
-    "thoracic_back": ((F["couplings.lumbar_back.normal.stiffness;couplings.thoracic_back.normal.stiffness"], 4.0e2), (5.0e3, 1.0e2), "as lumbar_back (tied)"),
+    "lumbar_back": ((BACK_KN, BACK_CN), (BACK_KT, BACK_CT), BACK_NOTE),
+    "thoracic_back": ((BACK_KN, BACK_CN), (BACK_KT, BACK_CT), "as lumbar_back (tied)"),
     "hands_lap": ((5.0e3, 5.0e1), (2.0e3, 2.0e1), "ASSUMED (hands resting on the thighs)"),
     "hands_wheel": ((2.0e4, 2.0e2), (2.0e4, 2.0e2), "ASSUMED (a light grip on the wheel rim)"),
 }
 
 SOFT_KS = float(os.environ.get("SEATDYN_SOFT_KS", "2.0e4"))   # set by the softening search (models/README.md)
 SOFT_F = float(os.environ.get("SEATDYN_SOFT_F", "110"))
-BACK_SLIP = F["couplings.lumbar_back.shear.series.damping;couplings.thoracic_back.shear.series.damping"]
+BACK_FRICTION = ("friction", BACK_MU, BACK_VS)
 # The contacts' laws beyond a linear spring-damper (posture YAML `series`, `pitch`): each names what it models.
 #  * ischial, thigh: buttock and thigh tissue as a standard-linear-solid chain, the element itself (k1, c1) in
 #    series with a spring ks parallel to a slip damper (c_s, slip force F: f = F tanh(c_s v / F)). At small
@@ -255,10 +280,13 @@ BACK_SLIP = F["couplings.lumbar_back.shear.series.damping;couplings.thoracic_bac
 #    carries the load (the slip damper carries none).
 #  * ischial pitch: the buttock pressure distribution resists pelvis rotation (a Winkler patch of length L and
 #    total stiffness k gives k L^2 / 12: 20-150 kN/m over 0.1-0.4 m gives about 20-2000 N m/rad).
-#  * backrest shear: back tissue (the element) in series with a viscous slip interface (stiffness 0): it
-#    sticks at the body's resonances and creeps under a steady load, so it carries no static share of the
-#    weight, as a friction contact on a vertical backrest does (Wang et al. 2004: 57.5 kg at 0.25 Hz with a
-#    vertical backrest against 56.4 kg without), and passes little force at 0.5 Hz.
+#  * backrest shear: back tissue (the element) in series with friction on the backrest's surface (stiffness 0,
+#    f = mu N tanh(v / v_s), N the contact's normal force: bounded by mu N, its small-amplitude slope mu N / v_s).
+#    The harder the back presses, the more the friction holds: a vertical backrest, pressed by ~20 N, passes
+#    little shear, one inclined 12 deg (~70 N) more, one at 30 deg (~140 N) more still. Under a steady load the
+#    regularised friction creeps, so the shear carries no static share of the weight: the backrest's static
+#    share is the vertical component of its normal force (N sin(recline)), as the data allow (Wang et al. 2004:
+#    57.6 kg at 0.25 Hz with the 12 deg backrest, 57.5 kg vertical, 56.4 kg without).
 SLS_NOTE = ("normal: standard-linear-solid chain with a slip damper in `series` (see models/tools/occupant.py); "
             "series damping (the slip damper's small-amplitude slope) " + "FITTED jointly (models/fits/occupant-joint.yaml); "
             "series stiffness and slip_force FITTED by the softening search against Fairley & Griffin (1989) "
@@ -276,10 +304,11 @@ CONTACT_LAWS = {
     "ischial": dict(normal_series=SLIP, pitch=(F["couplings.ischial.pitch.stiffness"], F["couplings.ischial.pitch.damping"]),
                     notes=[SLS_NOTE, "pitch: buttock pressure distribution (Winkler patch k L^2/12), " + JOINT_FIT]),
     "thigh": dict(normal_series=SLIP, notes=[SLS_NOTE]),
-    "lumbar_back": dict(shear_series=(0.0, BACK_SLIP, None),
-                        notes=["shear: back tissue in series with a viscous slip interface (no static share); its damping "
-                               + JOINT_FIT + " (at the lower bound: the fit wants no vertical force through a vertical backrest)"]),
-    "thoracic_back": dict(shear_series=(0.0, BACK_SLIP, None),
+    "lumbar_back": dict(shear_series=BACK_FRICTION,
+                        notes=["shear: back tissue in series with friction on the backrest, f = mu N tanh(v / v_s) "
+                               "(no static share; see models/tools/occupant.py): mu 0.4 from Lamsal & Bush (2024), "
+                               "v_s " + JOINT_FIT]),
+    "thoracic_back": dict(shear_series=BACK_FRICTION,
                           notes=["shear: as lumbar_back (tied)"]),
     "feet": dict(normal_series=FEET_SLIP, notes=[FEET_NOTE]),
 }
@@ -288,7 +317,7 @@ CONTACT_LAWS = {
 # The car seat of Cho & Yoon (2001), as tabulated by Liang & Chiang (2008) Table 4 (seat and back cushion):
 # in `normal-backrest-21-car-seat` the cushion takes the `series` place of each contact, so the seat input moves
 # the seat frame under the cushion. A component carries one series element, so there the tissue is its
-# small-amplitude (linear) limit, k1 and c1 alone; along the backrest the slip interface stays, so the back
+# small-amplitude (linear) limit, k1 and c1 alone; along the backrest the friction law stays, so the back
 # cushion acts normal to the backrest only. C1/C2 of Cho & Yoon sit under the ischia and the
 # thighs, as ours; their single back contact C3 is split evenly over our two back contacts (half of each value,
 # the two in parallel adding up to the table's).
@@ -298,11 +327,11 @@ CAR_SEAT = {
                     notes=[f"car seat: seat cushion in series, {CY} rows ksv1, csv1 (normal) and ksh1, csh1 (shear)"]),
     "thigh": dict(normal_series=(36150.0, 178.5, None), shear_series=(110650.0, 308.0, None),
                   notes=[f"car seat: seat cushion in series, {CY} rows ksv2, csv2 (normal) and ksh2, csh2 (shear)"]),
-    "lumbar_back": dict(normal_series=(213200.0 / 2, 672.0 / 2, None), shear_series=(0.0, BACK_SLIP, None),
+    "lumbar_back": dict(normal_series=(213200.0 / 2, 672.0 / 2, None), shear_series=BACK_FRICTION,
                         notes=[f"car seat: back cushion in series normal to the backrest, half of {CY} rows ksh3, csh3 "
-                               "(read as models/published/README.md does); along the backrest the slip interface stays "
+                               "(read as models/published/README.md does); along the backrest the friction law stays "
                                "(one series element per component), so ksv3, csv3 are not used"]),
-    "thoracic_back": dict(normal_series=(213200.0 / 2, 672.0 / 2, None), shear_series=(0.0, BACK_SLIP, None),
+    "thoracic_back": dict(normal_series=(213200.0 / 2, 672.0 / 2, None), shear_series=BACK_FRICTION,
                           notes=[f"car seat: the other half of {CY} rows ksh3, csh3, as lumbar_back"]),
     # The soles take their linear limit too, like the buttock and thigh tissue above: a relaxing chain under the
     # feet alone would share the weight between seat and feet one way statically and another at 0.5 Hz.
@@ -313,6 +342,8 @@ CAR_SEAT = {
 def series_text(series):
     if series is None:
         return ""
+    if series[0] == "friction":
+        return f", series: {{ stiffness: 0, friction: {fmt(series[1])}, slip_velocity: {fmt(series[2])} }}"
     k, c, f = series
     slip = "" if f is None else f", slip_force: {fmt(f)}"
     return f", series: {{ stiffness: {fmt(k)}, damping: {fmt(c)}{slip} }}"
@@ -468,8 +499,9 @@ def posture(name, p, seg, g, s_l, urdf_rel, viscera_mass):
     L.append("# Springs fitted jointly (models/fits/occupant-joint.yaml) against")
     L.append("#   dataset:data/biodynamics/curves/boileau-wu-rakheja-1998-idealised-stht.csv (erect-no-backrest),")
     L.append("#   dataset:data/biodynamics/curves/wang-rakheja-boileau-2004-nvf-am.csv (normal-no-backrest),")
-    L.append("#   dataset:data/biodynamics/curves/wang-rakheja-boileau-2004-bvf-am.csv (normal-backrest-vertical)")
-    L.append("#   and the static apparent mass of four postures; Boileau et al.'s apparent mass and the Fairley & Griffin")
+    L.append("#   dataset:data/biodynamics/curves/wang-rakheja-boileau-2004-bvf-am.csv (normal-backrest-vertical),")
+    L.append("#   dataset:data/biodynamics/curves/wang-rakheja-boileau-2004-bif-am.csv (normal-backrest-12)")
+    L.append("#   and the static apparent mass of five postures; Boileau et al.'s apparent mass and the Fairley & Griffin")
     L.append("#   1-DoF curve were held out (validation only).")
     L.append("schema: 1")
     L.append(f"name: {name}")
