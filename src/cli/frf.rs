@@ -2,10 +2,9 @@
 
 use std::path::PathBuf;
 
-use anyhow::bail;
-use seatdyn::analysis::stability::check_stability;
-use seatdyn::analysis::{frequencies, frequency_response, linearise};
-use seatdyn::model::Model;
+use seatdyn::analysis::linear::frequencies;
+use seatdyn::analysis::linear::stability::check_stability;
+use seatdyn::analysis::{frequency_response, linearise};
 use seatdyn::output::frf_csv::write_frf_csv;
 use seatdyn::output::guard::ReadFiles;
 
@@ -70,7 +69,7 @@ pub fn run(args: &FrfArgs) -> anyhow::Result<()> {
     let sys = super::load_system(&args.posture)?;
     super::refuse_inputs(&ReadFiles::of_model(&sys.model), args.output.as_deref())?;
     let freqs = grid(args)?;
-    let inputs = inputs(&sys.model, &args.inputs)?;
+    let inputs = sys.model.input_indices(&args.inputs)?;
     if args.nonlinear {
         return measured(&sys, args, &freqs);
     }
@@ -89,36 +88,6 @@ fn grid(args: &FrfArgs) -> anyhow::Result<Vec<f64>> {
     })
 }
 
-/// Input indices for `channel:direction` names; all inputs when none are given.
-pub fn inputs(model: &Model, names: &[String]) -> anyhow::Result<Vec<usize>> {
-    if names.is_empty() {
-        return Ok((0..model.inputs.len()).collect());
-    }
-    if let Some(n) = names
-        .iter()
-        .enumerate()
-        .find_map(|(i, n)| names[..i].contains(n).then_some(n))
-    {
-        bail!("--input {n} is given twice\n  hint: name each input once");
-    }
-    names
-        .iter()
-        .map(|n| match model.find_input(n) {
-            Some(i) => Ok(i),
-            None => {
-                let valid: Vec<String> = (0..model.inputs.len())
-                    .map(|i| model.input_name(i))
-                    .collect();
-                bail!(
-                    "input `{n}` is not in posture `{}`\n  hint: its inputs are {}",
-                    model.name,
-                    valid.join(", ")
-                )
-            }
-        })
-        .collect()
-}
-
 /// `--nonlinear`: simulate under the excitation and estimate H1 in the band of the frequency grid.
 fn measured(sys: &seatdyn::mechanics::System, args: &FrfArgs, freqs: &[f64]) -> anyhow::Result<()> {
     anyhow::ensure!(
@@ -128,8 +97,8 @@ fn measured(sys: &seatdyn::mechanics::System, args: &FrfArgs, freqs: &[f64]) -> 
         args.segment,
         args.duration
     );
-    use seatdyn::analysis::excitation::Excitations;
-    use seatdyn::analysis::measured_frf::{measure, MeasureOptions};
+    use seatdyn::analysis::estimation::measured_frf::{measure, MeasureOptions};
+    use seatdyn::excitation::Excitations;
     let spec = args.excitation.clone().unwrap_or_default();
     let exc = Excitations::parse(
         std::slice::from_ref(&spec),

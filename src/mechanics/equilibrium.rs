@@ -5,10 +5,11 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::dual::{seeded, Dual};
-use super::forces::{ContactLaw, Evaluation, InputMotion, SpringSlot, SpringTerm};
-use super::kinematics::{forward, levers, Coordinates, FrameMotion};
+use super::evaluation::{Evaluation, InputMotion};
+use super::forces::{ContactLaw, SpringSlot, SpringTerm};
 use super::system::{ResolvedCoupling, ResolvedEnd, System};
 use super::{spring_law, MechanicsError};
+use crate::model::kinematics::{forward, levers, Coordinates, FrameMotion};
 use crate::model::{CouplingEnd, Model, Preload};
 use crate::planar::to_array;
 

@@ -48,6 +48,9 @@ pub struct Visual {
     pub origin: Pose2,
     /// Lateral (y) offset of the geometry, m: kept for 3-D drawing only.
     pub y: f64,
+    /// Roll of the geometry about x (rad), drawing only: a wheel's cylinder turned onto the y axis
+    /// (`rpy="1.5708 0 0"`). Yaw is not drawn.
+    pub roll: f64,
     /// The shape.
     pub geometry: Geometry,
     /// RGBA colour, when the URDF gives one.
@@ -325,105 +328,122 @@ fn check_elements(path: &Path, doc: &roxmltree::Document) -> Result<(), LoadErro
         .hint("a URDF is one <robot> element holding <link>, <joint> and <material> elements"));
     }
     for node in root.descendants().filter(|n| n.is_element()) {
-        let name = node.tag_name().name();
-        let allowed = allowed_children(name).unwrap_or(&[]);
-        let mut seen: Vec<&str> = Vec::new();
-        for child in node.children().filter(|n| n.is_element()) {
-            let cname = child.tag_name().name();
-            if !allowed.contains(&cname) {
-                let what = if cname == "mimic" {
-                    "mimic joints are not supported (each joint is an independent coordinate)"
-                        .to_string()
-                } else {
-                    format!(
-                        "unknown element <{cname}> in <{name}> (urdf-rs would drop it silently)"
-                    )
-                };
-                return Err(err_at(path, doc, child, what).hint(format!(
-                    "<{name}> may contain: {}",
-                    name_list(allowed.iter().copied())
-                )));
-            }
-            let repeatable = name == "robot" || (name == "link" && cname != "inertial");
-            if !repeatable && seen.contains(&cname) {
-                return Err(
-                    err_at(path, doc, child, format!("a second <{cname}> in <{name}>")).hint(
-                        format!("<{name}> takes at most one <{cname}>; remove or merge one"),
-                    ),
-                );
-            }
-            seen.push(cname);
+        check_children(path, doc, node)?;
+        check_attributes(path, doc, node)?;
+    }
+    Ok(())
+}
+
+/// An element's children: known, not repeated where they may not be, the required ones present.
+fn check_children(
+    path: &Path,
+    doc: &roxmltree::Document,
+    node: roxmltree::Node,
+) -> Result<(), LoadError> {
+    let name = node.tag_name().name();
+    let allowed = allowed_children(name).unwrap_or(&[]);
+    let mut seen: Vec<&str> = Vec::new();
+    for child in node.children().filter(|n| n.is_element()) {
+        let cname = child.tag_name().name();
+        if !allowed.contains(&cname) {
+            let what = if cname == "mimic" {
+                "mimic joints are not supported (each joint is an independent coordinate)"
+                    .to_string()
+            } else {
+                format!("unknown element <{cname}> in <{name}> (urdf-rs would drop it silently)")
+            };
+            return Err(err_at(path, doc, child, what).hint(format!(
+                "<{name}> may contain: {}",
+                name_list(allowed.iter().copied())
+            )));
         }
-        for req in required_children(name) {
-            if !seen.contains(req) {
-                return Err(
-                    err_at(path, doc, node, format!("<{name}> has no <{req}>")).hint(format!(
-                        "<{name}> needs: {}",
-                        name_list(required_children(name).iter().copied())
-                    )),
-                );
-            }
+        let repeatable = name == "robot" || (name == "link" && cname != "inertial");
+        if !repeatable && seen.contains(&cname) {
+            return Err(
+                err_at(path, doc, child, format!("a second <{cname}> in <{name}>")).hint(format!(
+                    "<{name}> takes at most one <{cname}>; remove or merge one"
+                )),
+            );
         }
-        if name == "geometry" && seen.len() != 1 {
+        seen.push(cname);
+    }
+    for req in required_children(name) {
+        if !seen.contains(req) {
+            return Err(
+                err_at(path, doc, node, format!("<{name}> has no <{req}>")).hint(format!(
+                    "<{name}> needs: {}",
+                    name_list(required_children(name).iter().copied())
+                )),
+            );
+        }
+    }
+    if name == "geometry" && seen.len() != 1 {
+        return Err(err_at(
+            path,
+            doc,
+            node,
+            format!("<geometry> holds {} shapes, not one", seen.len()),
+        )
+        .hint("one of <box size>, <cylinder radius length>, <sphere radius>, <mesh filename>"));
+    }
+    Ok(())
+}
+
+/// An element's attributes: known, the required ones present, a joint's type a URDF one.
+fn check_attributes(
+    path: &Path,
+    doc: &roxmltree::Document,
+    node: roxmltree::Node,
+) -> Result<(), LoadError> {
+    let name = node.tag_name().name();
+    let (allowed_attrs, required_attrs) = attributes(name);
+    for attr in node.attributes() {
+        if attr.namespace().is_some() {
+            continue; // xmlns-qualified extensions (e.g. xacro:) are not urdf-rs's business
+        }
+        if !allowed_attrs.contains(&attr.name()) {
             return Err(err_at(
                 path,
                 doc,
                 node,
-                format!("<geometry> holds {} shapes, not one", seen.len()),
+                format!(
+                    "unknown attribute `{}` of <{name}> (urdf-rs would ignore it)",
+                    attr.name()
+                ),
             )
-            .hint(
-                "one of <box size>, <cylinder radius length>, <sphere radius>, <mesh filename>",
-            ));
+            .hint(format!(
+                "<{name}> takes: {}",
+                name_list(allowed_attrs.iter().copied())
+            )));
         }
-        let (allowed_attrs, required_attrs) = attributes(name);
-        for attr in node.attributes() {
-            if attr.namespace().is_some() {
-                continue; // xmlns-qualified extensions (e.g. xacro:) are not urdf-rs's business
-            }
-            if !allowed_attrs.contains(&attr.name()) {
-                return Err(err_at(
-                    path,
-                    doc,
-                    node,
-                    format!(
-                        "unknown attribute `{}` of <{name}> (urdf-rs would ignore it)",
-                        attr.name()
-                    ),
-                )
-                .hint(format!(
-                    "<{name}> takes: {}",
-                    name_list(allowed_attrs.iter().copied())
-                )));
-            }
+    }
+    for req in required_attrs {
+        if node.attribute(*req).is_none() {
+            return Err(err_at(
+                path,
+                doc,
+                node,
+                format!("<{name}> has no `{req}` attribute"),
+            )
+            .hint(format!(
+                "<{name}> needs: {}",
+                name_list(required_attrs.iter().copied())
+            )));
         }
-        for req in required_attrs {
-            if node.attribute(*req).is_none() {
-                return Err(err_at(
-                    path,
-                    doc,
-                    node,
-                    format!("<{name}> has no `{req}` attribute"),
-                )
-                .hint(format!(
-                    "<{name}> needs: {}",
-                    name_list(required_attrs.iter().copied())
-                )));
-            }
-        }
-        if name == "joint" {
-            let t = node.attribute("type").unwrap_or_default();
-            if !JOINT_TYPES.contains(&t) {
-                return Err(err_at(
-                    path,
-                    doc,
-                    node,
-                    format!(
-                        "joint `{}`: type `{t}` is not a URDF joint type",
-                        node.attribute("name").unwrap_or_default()
-                    ),
-                )
-                .hint("use revolute/continuous (pitch), prismatic (in the x–z plane) or fixed"));
-            }
+    }
+    if name == "joint" {
+        let t = node.attribute("type").unwrap_or_default();
+        if !JOINT_TYPES.contains(&t) {
+            return Err(err_at(
+                path,
+                doc,
+                node,
+                format!(
+                    "joint `{}`: type `{t}` is not a URDF joint type",
+                    node.attribute("name").unwrap_or_default()
+                ),
+            )
+            .hint("use revolute/continuous (pitch), prismatic (in the x–z plane) or fixed"));
         }
     }
     Ok(())
@@ -683,6 +703,7 @@ fn read_visual(v: &urdf_rs::Visual) -> Option<Visual> {
             pitch: v.origin.rpy.0[1],
         },
         y,
+        roll: v.origin.rpy.0[0],
         geometry,
         rgba,
     })

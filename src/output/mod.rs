@@ -2,10 +2,12 @@
 //! fitted postures, Rerun recordings, MJCF — always atomically. The rooms below compute; this one writes.
 
 pub mod atomic;
+pub mod check;
 pub mod compare_csv;
 pub mod fitted_posture;
 pub mod frf_csv;
 pub mod guard;
+pub mod html;
 pub mod mjcf;
 pub mod modes_csv;
 pub mod plots;

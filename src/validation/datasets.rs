@@ -19,9 +19,9 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::analysis::eigen::C64;
+use crate::analysis::linear::eigen::C64;
 use crate::analysis::Frf;
-use crate::model::LoadError;
+use crate::model::{Family, InputId, LoadError, QuantityId};
 use crate::validation::peak::parabolic_peak;
 
 /// The fewest points a curve may have: a peak needs a sample on either side of it.
@@ -151,7 +151,7 @@ struct Sidecar {
 }
 
 fn default_input() -> String {
-    "seat:z".into()
+    InputId::SEAT_Z.to_string()
 }
 
 /// The range of a dataset at each of its frequencies (the CSV's `lower` and `upper` columns): a measured
@@ -167,13 +167,13 @@ pub struct DataRange {
 /// One curve: what it is (from the sidecar) and its samples (from the CSV).
 #[derive(Debug, Clone, Serialize)]
 pub struct Dataset {
-    /// Quantity name as in FRF tables: `AM_seat_pan_z`, `T_head_z`, `DPMI_seat_pan_z`, …
-    pub quantity: String,
+    /// The quantity, as named in FRF tables: `AM_seat_pan_z`, `T_head_z`, `DPMI_seat_pan_z`, …
+    pub quantity: QuantityId,
     /// Posture names (posture files' `name`) the curve is to be compared with, in sidecar order; those not
     /// among the postures of a run are not compared.
     pub postures: Vec<String>,
-    /// Input `channel:direction` (default `seat:z`).
-    pub input: String,
+    /// The input (default `seat:z`).
+    pub input: InputId,
     /// Vibration magnitude of the measurement (m/s² r.m.s.), when stated.
     pub magnitude_ms2_rms: Option<f64>,
     /// The subjects' mean body mass (kg), when the source states it: an apparent mass in kg is then also
@@ -229,7 +229,7 @@ impl Dataset {
                  `posture` and `source` (docs/validation.md)",
             )
         })?;
-        let side = parse_sidecar(&yaml_path, &yaml)?;
+        let (side, quantity, input) = parse_sidecar(&yaml_path, &yaml)?;
         let text = std::fs::read_to_string(path)
             .map_err(|e| LoadError::at(path, None, None, format!("cannot read: {e}")))?;
         let curve = parse_csv(path, &text, side.wpd_dataset.as_deref())?;
@@ -241,9 +241,9 @@ impl Dataset {
             Some(FittedTo::All(false)) | None => Vec::new(),
         };
         Ok(Dataset {
-            quantity: side.quantity,
+            quantity,
             postures,
-            input: side.input,
+            input,
             magnitude_ms2_rms: side.magnitude_ms2_rms,
             body_mass_kg: side.body_mass_kg,
             fitted,
@@ -288,6 +288,53 @@ pub fn load_dir(dir: impl AsRef<Path>) -> Result<Vec<Dataset>, LoadError> {
     csvs.iter().map(Dataset::load).collect()
 }
 
+/// Why the datasets of a run (`--dataset` arguments) cannot be had.
+#[derive(Debug, Clone, thiserror::Error)]
+pub enum DatasetsError {
+    /// The argument is neither a folder nor a file.
+    #[error("--dataset {}: no such file or directory\n  hint: give a folder of `*.csv` files with their `<stem>.yaml` sidecars, or one CSV file", .0.display())]
+    Missing(PathBuf),
+    /// A dataset does not load.
+    #[error(transparent)]
+    Load(#[from] LoadError),
+    /// Two datasets share a file stem, which names their result row and plot.
+    #[error("{} and {}: two datasets named `{stem}`\n  hint: the file stem names the result row `curve:<stem>` and its plot; rename one of the files (and its sidecar)", first.display(), second.display())]
+    SameStem {
+        /// The first file.
+        first: PathBuf,
+        /// The second file.
+        second: PathBuf,
+        /// Their stem.
+        stem: String,
+    },
+}
+
+/// Every dataset under `args` (folders of `*.csv` with sidecars, or CSV files); file stems must be unique,
+/// since they name the result rows and the plots.
+pub fn load_datasets(args: &[PathBuf]) -> Result<Vec<Dataset>, DatasetsError> {
+    let mut all = Vec::new();
+    for a in args {
+        if !a.exists() {
+            return Err(DatasetsError::Missing(a.clone()));
+        }
+        if a.is_dir() {
+            all.extend(load_dir(a)?);
+        } else {
+            all.push(Dataset::load(a)?);
+        }
+    }
+    for (i, d) in all.iter().enumerate() {
+        if let Some(e) = all[..i].iter().find(|e| e.stem() == d.stem()) {
+            return Err(DatasetsError::SameStem {
+                first: e.path.clone(),
+                second: d.path.clone(),
+                stem: d.stem(),
+            });
+        }
+    }
+    Ok(all)
+}
+
 /// The 1-based line of `key:` at the start of a line of `text` (top-level keys of a sidecar).
 fn key_line(text: &str, key: &str) -> Option<usize> {
     text.lines()
@@ -299,7 +346,8 @@ fn key_line(text: &str, key: &str) -> Option<usize> {
         .map(|i| i + 1)
 }
 
-fn parse_sidecar(path: &Path, text: &str) -> Result<Sidecar, LoadError> {
+/// The sidecar, checked, with its quantity and input parsed (errors at their line).
+fn parse_sidecar(path: &Path, text: &str) -> Result<(Sidecar, QuantityId, InputId), LoadError> {
     let side: Sidecar = serde_yaml::from_str(text).map_err(|e| {
         let msg = e.to_string();
         let msg = msg.split(" at line ").next().unwrap_or(&msg).to_string();
@@ -317,23 +365,16 @@ fn parse_sidecar(path: &Path, text: &str) -> Result<Sidecar, LoadError> {
         LoadError::at(path, key_line(text, key), None, msg).hint(hint)
     };
     let q = &side.quantity;
-    let known = [
-        ("T_", &["_x", "_z", "_pitch"][..]),
-        ("AM_", &["_x", "_z"]),
-        ("DPMI_", &["_x", "_z"]),
-    ];
-    if !known.iter().any(|(p, s)| {
-        q.starts_with(p)
-            && s.iter()
-                .any(|s| q.ends_with(s) && q.len() > p.len() + s.len())
-    }) {
-        return Err(at(
+    let id = q.parse::<QuantityId>().map_err(|e| {
+        at(
             "quantity",
             format!("`{q}` is not a quantity seatdyn reports"),
-            "T_<sensor>_<x|z|pitch>, AM_<support>_<x|z> or DPMI_<support>_<x|z>, as in `seatdyn frf` output",
-        ));
-    }
-    if side.normalised && !q.starts_with("AM_") {
+            e.hint,
+        )
+    })?;
+    let input = (side.input.parse::<InputId>())
+        .map_err(|e| at("input", format!("`{}` is not an input", side.input), e.hint))?;
+    if side.normalised && id.family != Family::ApparentMass {
         return Err(at(
             "normalised",
             format!("`normalised: true` applies to apparent mass, not to `{q}`"),
@@ -419,7 +460,7 @@ fn parse_sidecar(path: &Path, text: &str) -> Result<Sidecar, LoadError> {
             "source: the paper and figure or table the curve comes from",
         ));
     }
-    Ok(side)
+    Ok((side, id, input))
 }
 
 struct Row {
@@ -760,19 +801,24 @@ impl ModelCurve {
     pub fn for_dataset(frf: &Frf, dataset: &Dataset) -> Result<ModelCurve, CompareError> {
         let h = frf.find(&dataset.input, &dataset.quantity).ok_or_else(|| {
             // The quantities of the same kind (T_, AM_, DPMI_): the likely intended ones.
-            let kind = dataset.quantity.split('_').next().unwrap_or("").to_string();
+            let family = dataset.quantity.family;
             let similar: Vec<&str> = frf
                 .quantities
                 .iter()
+                .filter(|q| q.id.family == family)
                 .map(|q| q.name.as_str())
-                .filter(|n| n.split('_').next() == Some(kind.as_str()))
                 .collect();
             CompareError::MissingQuantity {
-                quantity: dataset.quantity.clone(),
-                input: dataset.input.clone(),
-                inputs: frf.input_names.join(", "),
+                quantity: dataset.quantity.to_string(),
+                input: dataset.input.to_string(),
+                inputs: frf
+                    .input_ids
+                    .iter()
+                    .map(ToString::to_string)
+                    .collect::<Vec<_>>()
+                    .join(", "),
                 similar: similar.join(", "),
-                kind,
+                kind: family.prefix().to_string(),
             }
         })?;
         let curve = ModelCurve {
@@ -969,7 +1015,9 @@ pub fn compare(dataset: &Dataset, model: &ModelCurve) -> Result<CurveMetrics, Co
 /// Whether `dataset` is compared mass-scaled too: an apparent mass in kg (not normalised) whose sidecar
 /// states the subjects' mean body mass.
 pub fn is_mass_scalable(dataset: &Dataset) -> bool {
-    dataset.body_mass_kg.is_some() && dataset.quantity.starts_with("AM_") && !dataset.normalised
+    dataset.body_mass_kg.is_some()
+        && dataset.quantity.family == Family::ApparentMass
+        && !dataset.normalised
 }
 
 /// The comparison of `dataset` with `model` scaled by `body_mass_kg / model_mass_kg` (see [`MassScaled`]);
