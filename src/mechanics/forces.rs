@@ -135,18 +135,19 @@ impl System {
                     slip_force: None,
                 });
                 if let Some(s) = series {
+                    let (damping, slip_force) = s.damper_slope(-st.normal_force.value());
                     out.push(SpringTerm {
                         name: format!("{}.{name}.series", spec.name),
                         slot: SpringSlot::Series(ci, k),
                         spring: Spring {
                             stiffness: s.stiffness,
-                            damping: s.damping,
+                            damping,
                             ..Spring::NONE
                         },
                         deflection: st.series_deflection[k],
                         rate: st.series_rate[k],
                         rotation: false,
-                        slip_force: s.slip_force,
+                        slip_force,
                     });
                 }
             }
@@ -166,8 +167,9 @@ struct Component<'a, T> {
 
 impl<T: Real> Component<'_, T> {
     /// (force through the chain, the series element's own force and deflection): with a series element
-    /// the parent element sees the chain's deflection less the node's.
-    fn forces(&self, model: &crate::model::Model) -> (T, T, T) {
+    /// the parent element sees the chain's deflection less the node's. `pressed` is the normal force
+    /// pressing the contact (N), which a friction law in series slips at.
+    fn forces(&self, model: &crate::model::Model, pressed: T) -> (T, T, T) {
         match self.series {
             None => (
                 elastic_force(model, self.spring, self.deflection)
@@ -179,7 +181,7 @@ impl<T: Real> Component<'_, T> {
                 let e1 = self.deflection - e2;
                 let f1 = elastic_force(model, self.spring, e1)
                     + T::cst(self.spring.damping) * (self.rate - rate2);
-                (f1, T::cst(s.stiffness) * e2 + s.damper_force(rate2), e2)
+                (f1, T::cst(s.stiffness) * e2 + s.damper_force(rate2, pressed), e2)
             }
         }
     }
@@ -370,8 +372,10 @@ impl System {
             rate: dt_rate,
             series: node(1),
         };
-        let (mut fnorm, fs_n, e2_n) = normal.forces(model);
-        let (mut fshear, fs_t, e2_t) = shear.forces(model);
+        let (mut fnorm, fs_n, e2_n) = normal.forces(model, T::zero());
+        // The normal force on the body is −f·n: the contact presses with −f (a friction law along it slips
+        // at μ times that, and at nothing once the contact pulls).
+        let (mut fshear, fs_t, e2_t) = shear.forces(model, -fnorm);
         let pitch_deflection = out.frames[spec.a.body].theta - b.theta - T::cst(resolved.rest[2]);
         let pitch_rate = out.frames[spec.a.body].omega - b.omega;
         let mut moment = elastic_force(model, &spec.pitch, pitch_deflection)

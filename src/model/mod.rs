@@ -29,7 +29,8 @@ pub use input_file::{read_input, MAX_INPUT_BYTES};
 pub use limits::OutsideLimit;
 pub use parts::{
     Attachment, Body, BodyPoint, Channel, Coupling, CouplingEnd, Direction, Dof, DofKind,
-    ForceTable, Input, JointSpring, Preload, RootCoordinate, Sensor, Series, Spring, Support,
+    ForceTable, Friction, Input, JointSpring, Preload, RootCoordinate, Sensor, Series, Spring,
+    Support,
 };
 pub use urdf::{Geometry, JointLimit, Visual};
 

@@ -1,6 +1,7 @@
 //! Named spring parameters of a posture, for studies and fitting: `joints.<joint>.<stiffness|damping>` and
 //! `couplings.<coupling>.<normal|shear|pitch>.<stiffness|damping>` and
-//! `couplings.<coupling>.<normal|shear>.series.<stiffness|damping>` (couplings by name). A [`Parameter`] reads
+//! `couplings.<coupling>.<normal|shear>.series.<stiffness|damping>` (couplings by name; a friction law in
+//! series has `…series.<stiffness|slip_velocity>`). A [`Parameter`] reads
 //! and sets its value on a loaded [`Model`], and [`rewrite_posture`] writes new values into the posture's
 //! text in place, so every other line and comment of the file survives.
 
@@ -17,6 +18,8 @@ pub enum Field {
     Stiffness,
     /// `damping` (N·s/m or N·m·s/rad).
     Damping,
+    /// `slip_velocity` of a friction law in series (m/s).
+    SlipVelocity,
 }
 
 /// Which spring of the model.
@@ -47,7 +50,7 @@ pub struct Parameter {
 /// stiffness of a force–deflection table (a curve, not one number), are not parameters.
 pub fn list(model: &Model) -> Vec<Parameter> {
     let mut out = Vec::new();
-    let mut push = |prefix: String, spring: SpringRef, s: &Spring| {
+    let push = |out: &mut Vec<Parameter>, prefix: String, spring: SpringRef, s: &Spring| {
         if s.table.is_none() {
             out.push(Parameter {
                 path: format!("{prefix}.stiffness"),
@@ -63,13 +66,13 @@ pub fn list(model: &Model) -> Vec<Parameter> {
     };
     for (i, j) in model.joint_springs.iter().enumerate() {
         let name = &model.dofs[j.dof].name;
-        push(format!("joints.{name}"), SpringRef::Joint(i), &j.spring);
+        push(&mut out, format!("joints.{name}"), SpringRef::Joint(i), &j.spring);
     }
     for (i, c) in model.couplings.iter().enumerate() {
         for (k, s) in [&c.normal, &c.shear, &c.pitch].into_iter().enumerate() {
             let prefix = format!("couplings.{}.{}", c.name, COMPONENTS[k]);
             if *s != Spring::NONE {
-                push(prefix.clone(), SpringRef::Coupling(i, k), s);
+                push(&mut out, prefix.clone(), SpringRef::Coupling(i, k), s);
             }
             if let Some(series) = c.series.get(k).copied().flatten() {
                 let law = Spring {
@@ -77,7 +80,20 @@ pub fn list(model: &Model) -> Vec<Parameter> {
                     damping: series.damping,
                     ..Spring::NONE
                 };
-                push(format!("{prefix}.series"), SpringRef::Series(i, k), &law);
+                if series.friction.is_some() {
+                    out.push(Parameter {
+                        path: format!("{prefix}.series.stiffness"),
+                        spring: SpringRef::Series(i, k),
+                        field: Field::Stiffness,
+                    });
+                    out.push(Parameter {
+                        path: format!("{prefix}.series.slip_velocity"),
+                        spring: SpringRef::Series(i, k),
+                        field: Field::SlipVelocity,
+                    });
+                } else {
+                    push(&mut out, format!("{prefix}.series"), SpringRef::Series(i, k), &law);
+                }
             }
         }
     }
@@ -141,7 +157,13 @@ impl Parameter {
                 let s = model.couplings[i].series[k]
                     .as_mut()
                     .expect("a series parameter is listed only where the element exists");
-                return (&mut s.stiffness, &mut s.damping);
+                // A friction law's second number is its slip velocity (listed only with friction).
+                return match s.friction.as_mut() {
+                    Some(f) if self.field == Field::SlipVelocity => {
+                        (&mut s.stiffness, &mut f.slip_velocity)
+                    }
+                    _ => (&mut s.stiffness, &mut s.damping),
+                };
             }
         };
         (&mut law.stiffness, &mut law.damping)
@@ -159,13 +181,16 @@ impl Parameter {
                 let s = [&c.normal, &c.shear, &c.pitch][k];
                 (s.stiffness, s.damping)
             }
-            SpringRef::Series(i, k) => {
-                model.couplings[i].series[k].map_or((0.0, 0.0), |s| (s.stiffness, s.damping))
-            }
+            SpringRef::Series(i, k) => model.couplings[i].series[k].map_or((0.0, 0.0), |s| {
+                match s.friction {
+                    Some(f) if self.field == Field::SlipVelocity => (s.stiffness, f.slip_velocity),
+                    _ => (s.stiffness, s.damping),
+                }
+            }),
         };
         match self.field {
             Field::Stiffness => k,
-            Field::Damping => c,
+            Field::Damping | Field::SlipVelocity => c,
         }
     }
 
@@ -173,7 +198,7 @@ impl Parameter {
     pub fn check_value(&self, value: f64) -> Result<(), ParameterError> {
         let ok = value.is_finite()
             && match self.field {
-                Field::Stiffness => value > 0.0,
+                Field::Stiffness | Field::SlipVelocity => value > 0.0,
                 Field::Damping => value >= 0.0,
             };
         if ok {
@@ -191,7 +216,7 @@ impl Parameter {
         let (k, c) = self.values(model);
         match self.field {
             Field::Stiffness => *k = value,
-            Field::Damping => *c = value,
+            Field::Damping | Field::SlipVelocity => *c = value,
         }
     }
 
@@ -201,6 +226,7 @@ impl Parameter {
         let field = match self.field {
             Field::Stiffness => "stiffness",
             Field::Damping => "damping",
+            Field::SlipVelocity => "slip_velocity",
         };
         match self.spring {
             SpringRef::Joint(i) => {

@@ -243,17 +243,48 @@ pub struct Series {
     pub damping: f64,
     /// N: with a slip law the damper's force is F·tanh(c·v/F), viscous at small rates and bounded by ±F.
     pub slip_force: Option<f64>,
+    /// A friction law instead of the viscous one: the damper slips at μ times the normal force.
+    pub friction: Option<Friction>,
     /// The node's coordinate: the series element's deflection.
     pub dof: usize,
 }
 
+/// Regularised Coulomb friction along a contact, f = μ·N·tanh(v/v_s): bounded by μ·N, with the slope
+/// μ·N/v_s at zero rate, so the linear model's friction stiffens with the normal load the contact carries.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Friction {
+    /// μ (dimensionless).
+    pub coefficient: f64,
+    /// v_s (m/s).
+    pub slip_velocity: f64,
+}
+
 impl Series {
-    /// The damper's force at rate `v` (N): c·v, or F·tanh(c·v/F) with a slip law. The slip law dissipates
-    /// at every rate (f·v ≥ 0) and its slope at v = 0 is c, so the linear model is its small-amplitude limit.
-    pub fn damper_force<T: crate::planar::Real>(&self, v: T) -> T {
+    /// The damper's force at rate `v` (N): c·v, or F·tanh(c·v/F) with a slip law, or μ·N·tanh(v/v_s) with
+    /// friction, N the normal force pressing the contact (`normal`, N; never below 0). Each law dissipates
+    /// at every rate (f·v ≥ 0); the linear model sees its slope at v = 0 (c, or μ·N/v_s, whose change with
+    /// N is multiplied by tanh(0) = 0 there).
+    pub fn damper_force<T: crate::planar::Real>(&self, v: T, normal: T) -> T {
+        if let Some(fr) = self.friction {
+            let n = if normal.value() > 0.0 { normal } else { T::zero() };
+            return n * T::cst(fr.coefficient) * (v * T::cst(1.0 / fr.slip_velocity)).tanh();
+        }
         match self.slip_force {
             None => T::cst(self.damping) * v,
             Some(f) => T::cst(f) * (T::cst(self.damping / f) * v).tanh(),
+        }
+    }
+
+    /// The damper's (slope at zero rate, slip force) when the normal force is `normal` (N): what the
+    /// linear model and the dissipation see.
+    pub fn damper_slope(&self, normal: f64) -> (f64, Option<f64>) {
+        match self.friction {
+            Some(fr) if normal > 0.0 => {
+                let f = fr.coefficient * normal;
+                (f / fr.slip_velocity, Some(f))
+            }
+            Some(_) => (0.0, None),
+            None => (self.damping, self.slip_force),
         }
     }
 }
@@ -318,4 +349,42 @@ pub enum Preload {
     Hold,
     /// Springs are relaxed in the posture; the body settles under gravity.
     Free,
+}
+
+#[cfg(test)]
+mod friction_tests {
+    use super::{Friction, Series};
+
+    fn contact() -> Series {
+        Series {
+            stiffness: 0.0,
+            damping: 0.0,
+            slip_force: None,
+            friction: Some(Friction {
+                coefficient: 0.4,
+                slip_velocity: 0.01,
+            }),
+            dof: 0,
+        }
+    }
+
+    #[test]
+    fn friction_slips_at_mu_n_and_its_slope_grows_with_the_normal_force() {
+        let s = contact();
+        for n in [10.0, 70.0] {
+            // Slope at zero rate μN/v_s (central difference; the linearisation differentiates it exactly).
+            let h = 1e-7;
+            let slope = (s.damper_force(h, n) - s.damper_force(-h, n)) / (2.0 * h);
+            assert!((slope - 0.4 * n / 0.01).abs() < 1e-6 * n, "{slope}");
+            assert_eq!(s.damper_slope(n), (0.4 * n / 0.01, Some(0.4 * n)));
+            // Bounded by μN, dissipating at every rate.
+            for v in [-3.0, -1e-3, 2e-4, 0.5, 40.0] {
+                let f: f64 = s.damper_force(v, n);
+                assert!(f.abs() <= 0.4 * n * (1.0 + 1e-12) && f * v > 0.0, "{v}: {f}");
+            }
+        }
+        // A contact that pulls (N < 0) or has lifted off (N = 0) passes no friction.
+        assert_eq!(s.damper_force(0.3, -5.0), 0.0);
+        assert_eq!(s.damper_slope(0.0), (0.0, None));
+    }
 }

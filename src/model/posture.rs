@@ -110,6 +110,11 @@ pub struct SeriesSpec {
     /// N: a slip (regularised Coulomb) law for the damper, f = F·tanh(c·v/F): viscous (c) at small rates,
     /// saturating at ±F once the element slips. With `stiffness: 0` it is a Jenkins-like slider.
     pub slip_force: Option<f64>,
+    /// A friction law for the damper (a coupling's `shear` only): its slip force is this coefficient times
+    /// the coupling's normal force, f = μ·N·tanh(v/v_s), so a contact pressed harder holds more.
+    pub friction: Option<f64>,
+    /// m/s: the friction law's slip velocity v_s (its regularisation), with `friction`.
+    pub slip_velocity: Option<f64>,
 }
 
 fn yes() -> bool {

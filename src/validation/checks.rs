@@ -354,12 +354,32 @@ pub fn posture_checks_against(resp: &PostureResponse, targets: &Targets) -> Vec<
     POSTURE_CHECKS
         .iter()
         .map(|(id, check)| {
-            check(&input).unwrap_or_else(|e| CheckResult {
-                note: e.to_string(),
-                ..result(id, name, "", f64::NAN, "")
-            })
+            check(&input)
+                .map(|r| judged(r, targets))
+                .unwrap_or_else(|e| CheckResult {
+                    note: e.to_string(),
+                    ..result(id, name, "", f64::NAN, "")
+                })
         })
         .collect()
+}
+
+/// A check whose target names the postures of its data's condition (`judged_on`) judges only those:
+/// on any other posture it reports its value as information (passed when it could be computed), as a
+/// curve dataset does for the postures its acceptance does not name.
+fn judged(mut r: CheckResult, targets: &Targets) -> CheckResult {
+    let Some(postures) = targets.get(&r.id).ok().and_then(|e| e.judged_on.as_ref()) else {
+        return r;
+    };
+    r.target = format!("{} (judged for {} only)", r.target, postures.join(", "));
+    if r.applicable && !targets.judges(&r.id, &r.posture) {
+        r.passed = r.measured.is_finite();
+        r.note = format!(
+            "informational: the data's condition is not this posture's; {}",
+            r.note
+        );
+    }
+    r
 }
 
 /// `lo-hi Hz`, as the reports write a band.
@@ -555,10 +575,13 @@ fn cross_axis_am_reported(c: &CheckInput) -> Result<CheckResult, TargetError> {
 /// when the postures they need are missing). Magnitude softening needs a time simulation: see
 /// `validation::softening::softening_check`.
 pub fn cross_posture_checks(single: &[CheckResult]) -> Vec<CheckResult> {
-    CROSS_POSTURE_CHECKS
+    let t = Targets::shipped();
+    let mut out: Vec<CheckResult> = CROSS_POSTURE_CHECKS
         .iter()
-        .map(|id| higher_resonance(single, id, Targets::shipped()))
-        .collect()
+        .map(|id| higher_resonance(single, id, t))
+        .collect();
+    out.push(resonance_shift(single, "backrest_angle_effect", t));
+    out
 }
 
 /// The comparisons across postures, by target id: the AM resonance of the entry's `higher` posture
@@ -568,6 +591,67 @@ pub const CROSS_POSTURE_CHECKS: [&str; 3] = [
     "erect_raises_resonance",
     "hands_in_lap_raises_resonance",
 ];
+
+/// The AM resonance of posture `name` among the single-posture results.
+fn am_peak(single: &[CheckResult], name: &str) -> Option<f64> {
+    single
+        .iter()
+        .find(|r| r.id == "am_principal_resonance" && r.posture == name)
+        .map(|r| r.measured)
+}
+
+/// The shift of the AM resonance from the entry's `lower` posture to its `higher` one, against the
+/// data's shift (`value_hz`) and the accepted range (`acceptance.shift_hz`, ours).
+fn resonance_shift(single: &[CheckResult], id: &str, targets: &Targets) -> CheckResult {
+    let entry = (|| {
+        let e = targets.get(id)?;
+        let pair = targets.postures(id)?;
+        let data = e.value_hz.ok_or(TargetError::Missing {
+            id: id.into(),
+            field: "value_hz",
+        })?;
+        let range = e.acceptance.shift_hz.ok_or(TargetError::Missing {
+            id: id.into(),
+            field: "shift_hz",
+        })?;
+        Ok::<_, TargetError>((pair, data, range))
+    })();
+    let (pair, data, range) = match entry {
+        Ok(x) => x,
+        Err(e) => {
+            return CheckResult {
+                note: e.to_string(),
+                ..result(id, "*", "", f64::NAN, "")
+            }
+        }
+    };
+    let (higher, lower) = (pair.higher.as_str(), pair.lower.as_str());
+    let mut r = result(
+        id,
+        "*",
+        &format!("AM resonance of {higher} minus that of {lower} (Hz)"),
+        f64::NAN,
+        &format!(
+            "{:+.1} to {:+.1} Hz (ours; the data's shift {data:+.2} Hz)",
+            range[0], range[1]
+        ),
+    );
+    match (am_peak(single, higher), am_peak(single, lower)) {
+        (Some(a), Some(b)) => {
+            r.measured = a - b;
+            r.passed = (range[0]..=range[1]).contains(&r.measured);
+            r.note = format!(
+                "{higher}: {a:.2} Hz, {lower}: {b:.2} Hz; the data's shift {data:+.2} Hz, model minus data {:+.2} Hz",
+                r.measured - data
+            );
+        }
+        _ => {
+            r.applicable = false;
+            r.note = format!("not applicable (needs postures {higher} and {lower})");
+        }
+    }
+    r
+}
 
 fn higher_resonance(single: &[CheckResult], id: &str, targets: &Targets) -> CheckResult {
     let pair = match targets.postures(id) {
@@ -580,12 +664,7 @@ fn higher_resonance(single: &[CheckResult], id: &str, targets: &Targets) -> Chec
         }
     };
     let (higher, lower) = (pair.higher.as_str(), pair.lower.as_str());
-    let am_peak = |posture: &str| {
-        single
-            .iter()
-            .find(|r| r.id == "am_principal_resonance" && r.posture == posture)
-            .map(|r| r.measured)
-    };
+    let am_peak = |posture: &str| am_peak(single, posture);
     let mut r = result(
         id,
         "*",

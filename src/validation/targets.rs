@@ -39,6 +39,10 @@ pub struct TargetEntry {
     /// The postures a comparison across postures uses (ours).
     #[serde(default)]
     pub postures: Option<PosturePair>,
+    /// The postures whose condition is the data's (ours): a single-posture check judges these and is
+    /// informational on every other posture. Absent: it judges every posture (a law of mechanics).
+    #[serde(default)]
+    pub judged_on: Option<Vec<String>>,
     /// How close a model must come (ours).
     #[serde(default)]
     pub acceptance: Acceptance,
@@ -197,6 +201,16 @@ impl Targets {
             .ok_or_else(|| missing(id, "postures"))
     }
 
+    /// Whether a single-posture check `id` judges `posture` (its entry's `judged_on` names it, or has no
+    /// list); an unknown id judges nothing.
+    pub fn judges(&self, id: &str, posture: &str) -> bool {
+        self.get(id).is_ok_and(|e| {
+            e.judged_on
+                .as_ref()
+                .is_none_or(|p| p.iter().any(|n| n == posture))
+        })
+    }
+
     /// The magnitude-softening target (`magnitude_softening`).
     pub fn softening(&self) -> Result<SofteningTarget, TargetError> {
         let id = "magnitude_softening";
@@ -237,6 +251,11 @@ mod tests {
         assert_eq!(t.softening().unwrap().magnitudes_rms, [0.25, 2.0]);
         assert!(t.relative_tolerance("static_apparent_mass").is_ok());
         assert!(t.postures("backrest_raises_resonance").is_ok());
+        assert!(t.postures("backrest_angle_effect").is_ok());
+        assert!(t.get("backrest_angle_effect").unwrap().value_hz.is_some());
+        assert!(t.judges("am_normalised_1dof", "normal-no-backrest"));
+        assert!(!t.judges("am_normalised_1dof", "normal-backrest-20"));
+        assert!(t.judges("static_apparent_mass", "normal-backrest-20"));
     }
 
     #[test]

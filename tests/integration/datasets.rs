@@ -414,10 +414,10 @@ fn validate_writes_the_report_with_plots() {
     assert!(fg["metrics"]["rms_error"].as_f64().unwrap() > 0.0);
     let results: serde_json::Value =
         serde_json::from_slice(&std::fs::read(report.join("results.json")).unwrap()).unwrap();
-    // 10 checks of one posture (6 of its own, 3 across postures, the softening), then one row per dataset: fg, and each shipped one (none pairs the
+    // 11 checks of one posture (6 of its own, 4 across postures, the softening), then one row per dataset: fg, and each shipped one (none pairs the
     // example, so each is one row "not compared").
     let shipped = common::files_in("data/biodynamics/curves", "csv").len();
-    assert_eq!(results.as_array().unwrap().len(), 10 + 1 + shipped);
+    assert_eq!(results.as_array().unwrap().len(), 11 + 1 + shipped);
     assert!(index.contains("not compared"), "{index}");
     assert!(report.join("curves.csv").is_file() && report.join("results.csv").is_file());
 }

@@ -120,8 +120,8 @@ fn a_slip_damper_dissipates_what_the_seat_puts_in_and_never_generates_energy() {
 
 #[test]
 fn a_damper_in_series_carries_no_static_load() {
-    // The occupant's backrest shear is back tissue on a viscous slip interface: statically the interface
-    // has crept, so the whole weight goes to the other contacts, and the supports still balance gravity.
+    // The occupant's backrest shear is back tissue in series with friction (a Maxwell branch): statically
+    // the friction has crept, so no weight goes along the backrest, and the supports still balance gravity.
     let sys = system("postures/normal-backrest-20.yaml");
     let lin = linearise(&sys);
     let weight = sys.model.total_mass() * sys.model.gravity;

@@ -56,6 +56,7 @@ fn every_check_on_the_example_posture_has_a_finite_value() {
     let all = validate_postures(&[&sys]);
     for id in [
         "backrest_raises_resonance",
+        "backrest_angle_effect",
         "erect_raises_resonance",
         "magnitude_softening",
     ] {
@@ -67,12 +68,17 @@ fn every_check_on_the_example_posture_has_a_finite_value() {
 
 #[test]
 fn a_failing_check_makes_validate_exit_1() {
-    // The example with seat tissue 1000 times stiffer: the apparent-mass resonance leaves 4–6 Hz.
+    // The example with seat tissue 1000 times stiffer: the apparent-mass resonance leaves 4–6 Hz. The band is
+    // judged on the postures of its data's condition (targets.yaml `judged_on`), so the edited example takes
+    // the name of one of them.
     let dir = tempfile::tempdir().unwrap();
     let posture = edited_example(
         dir.path(),
         "stiff.yaml",
-        &[("normal: { stiffness: 4.29e4", "normal: { stiffness: 4.29e7")],
+        &[
+            ("normal: { stiffness: 4.29e4", "normal: { stiffness: 4.29e7"),
+            ("name: example-upright", "name: normal-no-backrest"),
+        ],
     );
     let report = dir.path().join("report");
     let out = Command::new(env!("CARGO_BIN_EXE_seatdyn"))
@@ -90,5 +96,5 @@ fn a_failing_check_makes_validate_exit_1() {
     }
     let json: serde_json::Value =
         serde_json::from_slice(&std::fs::read(report.join("results.json")).unwrap()).unwrap();
-    assert_eq!(json.as_array().unwrap().len(), 10);
+    assert_eq!(json.as_array().unwrap().len(), 11);
 }

@@ -175,6 +175,7 @@ impl Builder<'_> {
                 };
                 let skey = format!("{key}.{name}.series");
                 let (stiffness, damping, slip_force) = self.series(&skey, &c.name, s, spring)?;
+                let friction = self.friction(&skey, slot, s)?;
                 dofs.push(Dof {
                     name: format!("{}.{name}.node", c.name),
                     kind: DofKind::Node {
@@ -186,6 +187,7 @@ impl Builder<'_> {
                     stiffness,
                     damping,
                     slip_force,
+                    friction,
                     dof: dofs.len() - 1,
                 });
             }
@@ -226,7 +228,7 @@ impl Builder<'_> {
                 )
                 .hint("N/m; 0 makes the series element a damper (a Maxwell branch), which then needs `damping`"));
         }
-        if s.stiffness == 0.0 && s.damping == 0.0 {
+        if s.stiffness == 0.0 && s.damping == 0.0 && s.friction.is_none() {
             return Err(p
                 .err(key, format!("`{key}`: neither stiffness nor damping: the element in series passes no force"))
                 .hint("give the series element a stiffness, a damping, or both"));
@@ -260,7 +262,7 @@ impl Builder<'_> {
                 )
                 .hint("N·s/m"));
         }
-        if s.damping == 0.0 && primary.damping == 0.0 {
+        if s.damping == 0.0 && s.friction.is_none() && primary.damping == 0.0 {
             // The massless node's equation is c ḋ + k d = f: with no damping on either side it has no
             // dynamics (the node jumps), and neither the stepper nor the modes can treat it.
             return Err(p
@@ -268,6 +270,66 @@ impl Builder<'_> {
                 .hint("give `damping` to the element or to its `series` block (an undamped pair in series is one spring of stiffness k1·k2/(k1+k2))"));
         }
         Ok((s.stiffness, s.damping, s.slip_force))
+    }
+
+    /// A series block's friction law (`friction: μ, slip_velocity: v_s`): along a contact (`shear`) only,
+    /// instead of `damping` and `slip_force`, both numbers finite and > 0.
+    pub(super) fn friction(
+        &self,
+        key: &str,
+        slot: usize,
+        s: &crate::model::posture::SeriesSpec,
+    ) -> Result<Option<crate::model::Friction>, LoadError> {
+        let p = self.p;
+        let hint = "friction along a contact: `series: { stiffness: 0, friction: 0.4, slip_velocity: 0.001 }` \
+                    (f = μ·N·tanh(v/v_s), N the coupling's normal force)";
+        let (mu, vs) = match (s.friction, s.slip_velocity) {
+            (None, None) => return Ok(None),
+            (Some(mu), Some(vs)) => (mu, vs),
+            (Some(_), None) => {
+                return Err(p
+                    .err(&format!("{key}.friction"), format!("`{key}`: `friction` needs `slip_velocity`"))
+                    .hint(hint))
+            }
+            (None, Some(_)) => {
+                return Err(p
+                    .err(
+                        &format!("{key}.slip_velocity"),
+                        format!("`{key}`: `slip_velocity` belongs to a `friction` law"),
+                    )
+                    .hint(hint))
+            }
+        };
+        let bad = |field: &str, v: f64| {
+            p.err(
+                &format!("{key}.{field}"),
+                format!("`{key}`: {field} {} must be finite and > 0", shown(v)),
+            )
+            .hint(hint)
+        };
+        if slot != 1 {
+            return Err(p
+                .err(&format!("{key}.friction"), format!("`{key}`: friction acts along a contact, on `shear` only"))
+                .hint(hint));
+        }
+        if s.damping != 0.0 || s.slip_force.is_some() {
+            return Err(p
+                .err(
+                    &format!("{key}.friction"),
+                    format!("`{key}`: a friction law replaces `damping` and `slip_force`"),
+                )
+                .hint(hint));
+        }
+        if !(mu.is_finite() && mu > 0.0 && mu <= 10.0) {
+            return Err(bad("friction", mu));
+        }
+        if !(vs.is_finite() && vs > 0.0) {
+            return Err(bad("slip_velocity", vs));
+        }
+        Ok(Some(crate::model::Friction {
+            coefficient: mu,
+            slip_velocity: vs,
+        }))
     }
 
     /// `b.pitch_deg` in radians: only on a link (a support's frame has its own pitch).
