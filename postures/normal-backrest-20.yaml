@@ -31,13 +31,13 @@ pose:                             # deg, from the segment orientations of this p
   shoulder: 5.2196
   elbow: -47.1383
 joints:
-  lumbar_axial:  { stiffness: 446684, damping: 1200 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, refitted in issue 23 with the softening search's laws and the backrest's friction in place; models/README.md); damping ASSUMED
-  lumbar:        { stiffness: 150.149, damping: 40 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, refitted in issue 23 with the softening search's laws and the backrest's friction in place; models/README.md) (tied to thoracic; above the trunk's gravity stiffness m g l ~ 100 N m/rad); damping ASSUMED
-  thoracic:      { stiffness: 150.149, damping: 40 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, refitted in issue 23 with the softening search's laws and the backrest's friction in place; models/README.md) (tied to lumbar); damping ASSUMED
+  lumbar_axial:  { stiffness: 496466, damping: 1200 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, refitted in issue 23 with the softening search's laws and the backrest's friction in place; models/README.md); damping ASSUMED
+  lumbar:        { stiffness: 159.251, damping: 40 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, refitted in issue 23 with the softening search's laws and the backrest's friction in place; models/README.md) (tied to thoracic; above the trunk's gravity stiffness m g l ~ 100 N m/rad); damping ASSUMED
+  thoracic:      { stiffness: 159.251, damping: 40 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, refitted in issue 23 with the softening search's laws and the backrest's friction in place; models/README.md) (tied to lumbar); damping ASSUMED
   visc_x:        { stiffness: 5000, damping: 100 }   # ASSUMED (fore-aft suspension of the viscera, about 5 Hz)
-  visc_z:        { stiffness: 13642.1, damping: 142.032 }   # FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, refitted in issue 23 with the softening search's laws and the backrest's friction in place; models/README.md)
-  neck:          { stiffness: 541.495, damping: 8 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, refitted in issue 23 with the softening search's laws and the backrest's friction in place; models/README.md) (tied to head); damping ASSUMED
-  head:          { stiffness: 541.495, damping: 8 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, refitted in issue 23 with the softening search's laws and the backrest's friction in place; models/README.md) (tied to neck); damping ASSUMED
+  visc_z:        { stiffness: 14694.7, damping: 152.301 }   # FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, refitted in issue 23 with the softening search's laws and the backrest's friction in place; models/README.md)
+  neck:          { stiffness: 353.873, damping: 8 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, refitted in issue 23 with the softening search's laws and the backrest's friction in place; models/README.md) (tied to head); damping ASSUMED
+  head:          { stiffness: 353.873, damping: 8 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, refitted in issue 23 with the softening search's laws and the backrest's friction in place; models/README.md) (tied to neck); damping ASSUMED
   hip:           { stiffness: 500, damping: 20 }   # ASSUMED (passive hip; the thighs also rest on the seat)
   knee:          { stiffness: 500, damping: 20 }   # ASSUMED (passive knee; the feet also rest on the floor)
   shoulder:      { stiffness: 50, damping: 2 }   # ASSUMED (relaxed shoulder; the hands rest in the lap or on the wheel)
@@ -53,16 +53,16 @@ couplings:
     # normal k1, c1: FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, refitted in issue 23 with the softening search's laws and the backrest's friction in place; models/README.md) (first start: Wei & Griffin (1998) J Sound Vib 212:855, 42.9 kN/m, 721 N s/m); shear ASSUMED
     # normal: standard-linear-solid chain with a slip damper in `series` (see models/tools/occupant.py); series damping (the slip damper's small-amplitude slope) FITTED jointly (models/fits/occupant-joint.yaml); series stiffness and slip_force FITTED by the softening search against Fairley & Griffin (1989) (models/README.md)
     # pitch: buttock pressure distribution (Winkler patch k L^2/12), FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, refitted in issue 23 with the softening search's laws and the backrest's friction in place; models/README.md)
-    normal: { stiffness: 150000, damping: 1644.22, series: { stiffness: 20000, damping: 6324.68, slip_force: 110 } }
+    normal: { stiffness: 105259, damping: 2553.49, series: { stiffness: 20000, damping: 10861.7, slip_force: 110 } }
     shear:  { stiffness: 20000, damping: 400 }
-    pitch:  { stiffness: 1985.65, damping: 26.4348 }
+    pitch:  { stiffness: 83.6905, damping: 429.985 }
     unilateral: true
   - name: thigh
     a: { link: thighs, point: [0.23221, 0.0, -0.09000] }
     b: { support: seat_pan }
     # normal k1, c1: FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, refitted in issue 23 with the softening search's laws and the backrest's friction in place; models/README.md); shear ASSUMED
     # normal: standard-linear-solid chain with a slip damper in `series` (see models/tools/occupant.py); series damping (the slip damper's small-amplitude slope) FITTED jointly (models/fits/occupant-joint.yaml); series stiffness and slip_force FITTED by the softening search against Fairley & Griffin (1989) (models/README.md)
-    normal: { stiffness: 54529.9, damping: 8279.71, series: { stiffness: 20000, damping: 6324.68, slip_force: 110 } }
+    normal: { stiffness: 92737, damping: 973.441, series: { stiffness: 20000, damping: 10861.7, slip_force: 110 } }
     shear:  { stiffness: 10000, damping: 200 }
     unilateral: true
   - name: feet
@@ -70,24 +70,24 @@ couplings:
     b: { support: floor }
     # ASSUMED (upper end of the soft-tissue range; _K1_FEET below)
     # normal: the buttock's standard-linear-solid law scaled to the feet (ks/k1, cs/ks as the ischial contact's, slip force in proportion to k1; ASSUMED, see models/tools/occupant.py)
-    normal: { stiffness: 100000, damping: 1000, series: { stiffness: 13333.3, damping: 4216.46, slip_force: 73.3333 } }
+    normal: { stiffness: 100000, damping: 1000, series: { stiffness: 19000.7, damping: 10319, slip_force: 104.504 } }
     shear:  { stiffness: 50000, damping: 500 }
     unilateral: true
   - name: lumbar_back
     a: { link: abdomen, point: [-0.11000, 0.0, 0.10775] }
     b: { support: backrest }
     # normal stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, refitted in issue 23 with the softening search's laws and the backrest's friction in place; models/README.md) (tied to thoracic_back; bounds: half of Cho & Yoon 2001 kh3 20.2 +/- 7.1 kN/m, Liang & Chiang 2008 Table 4); normal damping: half the mean of Liang & Chiang 2008 Table 5 ch3 334.5 and Cho & Yoon 2001 ch3 446 N s/m; shear (back tissue along the backrest) stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, refitted in issue 23 with the softening search's laws and the backrest's friction in place; models/README.md) (tied), its damping ASSUMED
-    # shear: back tissue in series with friction on the backrest, f = mu N tanh(v / v_s) (no static share; see models/tools/occupant.py): mu 0.4 from Lamsal & Bush (2024), v_s FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, refitted in issue 23 with the softening search's laws and the backrest's friction in place; models/README.md)
-    normal: { stiffness: 6806.82, damping: 195.125 }
-    shear:  { stiffness: 3807.63, damping: 100, series: { stiffness: 0, friction: 0.4, slip_velocity: 1 } }
+    # shear: back tissue in series with friction on the backrest, f = mu N tanh(v / v_s) (no static share; see models/tools/occupant.py): mu 0.4 from Lamsal & Bush (2024), v_s 1 mm/s ASSUMED (a Coulomb law: it sticks at the validation's amplitudes)
+    normal: { stiffness: 6550.88, damping: 195.125 }
+    shear:  { stiffness: 1843.31, damping: 100, series: { stiffness: 0, friction: 0.4, slip_velocity: 0.001 } }
     unilateral: true
   - name: thoracic_back
     a: { link: thorax, point: [-0.11000, 0.0, 0.08535] }
     b: { support: backrest }
     # as lumbar_back (tied)
     # shear: as lumbar_back (tied)
-    normal: { stiffness: 6806.82, damping: 195.125 }
-    shear:  { stiffness: 3807.63, damping: 100, series: { stiffness: 0, friction: 0.4, slip_velocity: 1 } }
+    normal: { stiffness: 6550.88, damping: 195.125 }
+    shear:  { stiffness: 1843.31, damping: 100, series: { stiffness: 0, friction: 0.4, slip_velocity: 0.001 } }
     unilateral: true
   - name: hands_lap
     a: { link: forearms, point: [0.00000, 0.0, -0.33700] }

@@ -56,16 +56,14 @@ shared:
     bounds: [50, 3000]
     source: "ASSUMED range spanning Liang & Chiang 2008 Table 5 kR4 915 N m/rad (C7) and the occupant's 300 N m/rad"
   # The back on the backrest (issue 23; models/tools/occupant.py): two contacts in parallel, each half of a
-  # published whole-back contact; friction mu 0.4 (Lamsal & Bush 2024) is not fitted.
+  # published whole-back contact; friction mu 0.4 (Lamsal & Bush 2024) and its slip velocity 1 mm/s (a Coulomb
+  # law, ASSUMED; models/tools/occupant.py) are not fitted.
   - path: [couplings.lumbar_back.normal.stiffness, couplings.thoracic_back.normal.stiffness]
     bounds: [6.55e3, 1.365e4]
     source: "half of Cho & Yoon 2001 kh3 20.2 +/- 7.1 kN/m (mean +/- SD, Liang & Chiang 2008 Table 4) per contact; spans half of Liang & Chiang 2008 Table 5 kh3 17.2 kN/m"
   - path: [couplings.lumbar_back.shear.stiffness, couplings.thoracic_back.shear.stiffness]
-    bounds: [750, 1.0e4]
-    source: "ASSUMED: from half of Cho & Yoon 2001 / Liang & Chiang 2008 kv3 2.3 - 0.8 kN/m (the whole back's shear along the backrest, fitted in those models) up to 10 kN/m, the tissue's shear stiffness below its normal stiffness (the range above)"
-  - path: [couplings.lumbar_back.shear.series.slip_velocity, couplings.thoracic_back.shear.series.slip_velocity]
-    bounds: [1.0e-3, 1.0]
-    source: "ASSUMED: the friction law's slip velocity v_s, from 1 mm/s (sticking at every vibration the validation uses) to 1 m/s (slipping at all of them)"
+    bounds: [750, 1.365e4]
+    source: "ASSUMED: from half of Cho & Yoon 2001 / Liang & Chiang 2008 kv3 2.3 - 0.8 kN/m (the whole back's shear along the backrest, fitted in those models) up to the normal stiffness's upper bound above: a soft layer's shear stiffness G A / h stays below its compressive stiffness E A / h (G ~ E / 3 for nearly incompressible tissue)"
 
 # The cost: weight x (relative rms of |H| over the dataset's points in 0.5-20 Hz)^2, plus range x (relative rms
 # of |H| outside [lower, upper])^2. AM datasets with body_mass_kg are compared with the model mass-scaled.

@@ -238,8 +238,6 @@ JOINTS = {
 # 2.3 +/- 0.8 kN/m for the whole back) in series with friction on the backrest's surface (see CONTACT_LAWS).
 _BACK_KN_KEY = "couplings.lumbar_back.normal.stiffness;couplings.thoracic_back.normal.stiffness"
 _BACK_KT_KEY = "couplings.lumbar_back.shear.stiffness;couplings.thoracic_back.shear.stiffness"
-_BACK_VS_KEY = ("couplings.lumbar_back.shear.series.slip_velocity;"
-                "couplings.thoracic_back.shear.series.slip_velocity")
 BACK_KN = F.get(_BACK_KN_KEY, 1.0e4)
 BACK_CN = 0.5 * (334.5 + 446.0) / 2.0
 BACK_KT = F.get(_BACK_KT_KEY, 5.0e3)
@@ -251,9 +249,14 @@ BACK_NOTE = ("normal stiffness " + JOINT_FIT + " (tied to thoracic_back; bounds:
 # Friction of clothing on the backrest's cover: mu 0.336-0.448 measured in vivo for pant fabrics on an office
 # seat cover, 0.503-0.572 on vinyl (Lamsal & Bush 2024, Experimental Techniques, doi:10.1007/s40799-024-00733-w,
 # abstract); 0.4 is inside the office-cover range. Its slip velocity v_s (the regularisation of
-# f = mu N tanh(v / v_s)) is FITTED.
+# f = mu N tanh(v / v_s)) is ASSUMED 1 mm/s, not fitted: Coulomb friction holds until the shear reaches mu N, and
+# a regularisation well below the back's velocities on the backrest keeps that law (in the linear model the
+# friction's slope mu N / v_s, about 14 kN s/m per contact at 12 deg, sticks it at every frequency above 0.1 Hz,
+# and the tissue's shear stiffness carries the shear; at 1 m/s2 and 5 Hz the dynamic shear, a few newtons,
+# stays far below mu N, about 28 N at 12 deg). Letting the fit choose v_s (issue 23's first refit) drove it to
+# 1 m/s, a friction that slips at every amplitude: no friction at all.
 BACK_MU = 0.4
-BACK_VS = F.get(_BACK_VS_KEY, 0.01)
+BACK_VS = 1.0e-3
 
 # Contacts: normal, shear (stiffness, damping) and provenance.
 CONTACTS = {
@@ -307,7 +310,7 @@ CONTACT_LAWS = {
     "lumbar_back": dict(shear_series=BACK_FRICTION,
                         notes=["shear: back tissue in series with friction on the backrest, f = mu N tanh(v / v_s) "
                                "(no static share; see models/tools/occupant.py): mu 0.4 from Lamsal & Bush (2024), "
-                               "v_s " + JOINT_FIT]),
+                               "v_s 1 mm/s ASSUMED (a Coulomb law: it sticks at the validation's amplitudes)"]),
     "thoracic_back": dict(shear_series=BACK_FRICTION,
                           notes=["shear: as lumbar_back (tied)"]),
     "feet": dict(normal_series=FEET_SLIP, notes=[FEET_NOTE]),
