@@ -181,7 +181,11 @@ impl<T: Real> Component<'_, T> {
                 let e1 = self.deflection - e2;
                 let f1 = elastic_force(model, self.spring, e1)
                     + T::cst(self.spring.damping) * (self.rate - rate2);
-                (f1, T::cst(s.stiffness) * e2 + s.damper_force(rate2, pressed), e2)
+                (
+                    f1,
+                    T::cst(s.stiffness) * e2 + s.damper_force(rate2, pressed),
+                    e2,
+                )
             }
         }
     }

@@ -66,7 +66,12 @@ pub fn list(model: &Model) -> Vec<Parameter> {
     };
     for (i, j) in model.joint_springs.iter().enumerate() {
         let name = &model.dofs[j.dof].name;
-        push(&mut out, format!("joints.{name}"), SpringRef::Joint(i), &j.spring);
+        push(
+            &mut out,
+            format!("joints.{name}"),
+            SpringRef::Joint(i),
+            &j.spring,
+        );
     }
     for (i, c) in model.couplings.iter().enumerate() {
         for (k, s) in [&c.normal, &c.shear, &c.pitch].into_iter().enumerate() {
@@ -92,7 +97,12 @@ pub fn list(model: &Model) -> Vec<Parameter> {
                         field: Field::SlipVelocity,
                     });
                 } else {
-                    push(&mut out, format!("{prefix}.series"), SpringRef::Series(i, k), &law);
+                    push(
+                        &mut out,
+                        format!("{prefix}.series"),
+                        SpringRef::Series(i, k),
+                        &law,
+                    );
                 }
             }
         }
@@ -181,12 +191,12 @@ impl Parameter {
                 let s = [&c.normal, &c.shear, &c.pitch][k];
                 (s.stiffness, s.damping)
             }
-            SpringRef::Series(i, k) => model.couplings[i].series[k].map_or((0.0, 0.0), |s| {
-                match s.friction {
+            SpringRef::Series(i, k) => {
+                model.couplings[i].series[k].map_or((0.0, 0.0), |s| match s.friction {
                     Some(f) if self.field == Field::SlipVelocity => (s.stiffness, f.slip_velocity),
                     _ => (s.stiffness, s.damping),
-                }
-            }),
+                })
+            }
         };
         match self.field {
             Field::Stiffness => k,

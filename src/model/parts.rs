@@ -266,7 +266,11 @@ impl Series {
     /// N is multiplied by tanh(0) = 0 there).
     pub fn damper_force<T: crate::planar::Real>(&self, v: T, normal: T) -> T {
         if let Some(fr) = self.friction {
-            let n = if normal.value() > 0.0 { normal } else { T::zero() };
+            let n = if normal.value() > 0.0 {
+                normal
+            } else {
+                T::zero()
+            };
             return n * T::cst(fr.coefficient) * (v * T::cst(1.0 / fr.slip_velocity)).tanh();
         }
         match self.slip_force {
@@ -380,7 +384,10 @@ mod friction_tests {
             // Bounded by μN, dissipating at every rate.
             for v in [-3.0, -1e-3, 2e-4, 0.5, 40.0] {
                 let f: f64 = s.damper_force(v, n);
-                assert!(f.abs() <= 0.4 * n * (1.0 + 1e-12) && f * v > 0.0, "{v}: {f}");
+                assert!(
+                    f.abs() <= 0.4 * n * (1.0 + 1e-12) && f * v > 0.0,
+                    "{v}: {f}"
+                );
             }
         }
         // A contact that pulls (N < 0) or has lifted off (N = 0) passes no friction.

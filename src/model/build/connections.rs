@@ -162,35 +162,7 @@ impl Builder<'_> {
                     )
                     .hint("a series cushion acts on a translation; remove `series` from `pitch`"));
             }
-            let mut series = [None, None];
-            for (slot, (name, direction, spec, spring)) in [
-                ("normal", Direction::Z, &c.normal, &normal),
-                ("shear", Direction::X, &c.shear, &shear),
-            ]
-            .into_iter()
-            .enumerate()
-            {
-                let Some(s) = spec.as_ref().and_then(|s| s.series.as_ref()) else {
-                    continue;
-                };
-                let skey = format!("{key}.{name}.series");
-                let (stiffness, damping, slip_force) = self.series(&skey, &c.name, s, spring)?;
-                let friction = self.friction(&skey, slot, s)?;
-                dofs.push(Dof {
-                    name: format!("{}.{name}.node", c.name),
-                    kind: DofKind::Node {
-                        coupling: out.len(),
-                        direction,
-                    },
-                });
-                series[slot] = Some(Series {
-                    stiffness,
-                    damping,
-                    slip_force,
-                    friction,
-                    dof: dofs.len() - 1,
-                });
-            }
+            let series = self.series_nodes(&key, c, [&normal, &shear], out.len(), dofs)?;
             out.push(Coupling {
                 name: c.name.clone(),
                 a,
@@ -204,6 +176,48 @@ impl Builder<'_> {
             });
         }
         Ok(out)
+    }
+
+    /// The massless nodes of a coupling's `series` blocks (normal, shear), pushed onto `dofs`; `springs` are
+    /// the components they sit in series with, `index` the coupling's.
+    fn series_nodes(
+        &self,
+        key: &str,
+        c: &crate::model::posture::CouplingSpec,
+        springs: [&Spring; 2],
+        index: usize,
+        dofs: &mut Vec<Dof>,
+    ) -> Result<[Option<Series>; 2], LoadError> {
+        let mut series = [None, None];
+        for (slot, (name, direction, spec, spring)) in [
+            ("normal", Direction::Z, &c.normal, springs[0]),
+            ("shear", Direction::X, &c.shear, springs[1]),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let Some(s) = spec.as_ref().and_then(|s| s.series.as_ref()) else {
+                continue;
+            };
+            let skey = format!("{key}.{name}.series");
+            let (stiffness, damping, slip_force) = self.series(&skey, &c.name, s, spring)?;
+            let friction = self.friction(&skey, slot, s)?;
+            dofs.push(Dof {
+                name: format!("{}.{name}.node", c.name),
+                kind: DofKind::Node {
+                    coupling: index,
+                    direction,
+                },
+            });
+            series[slot] = Some(Series {
+                stiffness,
+                damping,
+                slip_force,
+                friction,
+                dof: dofs.len() - 1,
+            });
+        }
+        Ok(series)
     }
 
     /// Checks a `series:` block against its parent element `primary`: (stiffness, damping, slip force).
@@ -288,7 +302,10 @@ impl Builder<'_> {
             (Some(mu), Some(vs)) => (mu, vs),
             (Some(_), None) => {
                 return Err(p
-                    .err(&format!("{key}.friction"), format!("`{key}`: `friction` needs `slip_velocity`"))
+                    .err(
+                        &format!("{key}.friction"),
+                        format!("`{key}`: `friction` needs `slip_velocity`"),
+                    )
                     .hint(hint))
             }
             (None, Some(_)) => {
@@ -309,7 +326,10 @@ impl Builder<'_> {
         };
         if slot != 1 {
             return Err(p
-                .err(&format!("{key}.friction"), format!("`{key}`: friction acts along a contact, on `shear` only"))
+                .err(
+                    &format!("{key}.friction"),
+                    format!("`{key}`: friction acts along a contact, on `shear` only"),
+                )
                 .hint(hint));
         }
         if s.damping != 0.0 || s.slip_force.is_some() {
