@@ -6,7 +6,7 @@ use std::collections::HashSet;
 use super::context::*;
 use super::tree::*;
 use crate::model::error::{name_list, shown, LoadError};
-use crate::model::posture::SpringSpec;
+use crate::model::posture::{CouplingSpec, SpringSpec};
 use crate::model::*;
 use crate::planar::Pose2;
 
@@ -178,20 +178,20 @@ impl Builder<'_> {
         Ok(out)
     }
 
-    /// The massless nodes of a coupling's `series` blocks (normal, shear), pushed onto `dofs`; `springs` are
-    /// the components they sit in series with, `index` the coupling's.
+    /// The series cushions of a coupling's `normal` and `shear` springs, each a massless node appended
+    /// to `dofs` (the coupling is the `coupling`-th).
     fn series_nodes(
         &self,
         key: &str,
-        c: &crate::model::posture::CouplingSpec,
-        springs: [&Spring; 2],
-        index: usize,
+        c: &CouplingSpec,
+        [normal, shear]: [&Spring; 2],
+        coupling: usize,
         dofs: &mut Vec<Dof>,
     ) -> Result<[Option<Series>; 2], LoadError> {
         let mut series = [None, None];
         for (slot, (name, direction, spec, spring)) in [
-            ("normal", Direction::Z, &c.normal, springs[0]),
-            ("shear", Direction::X, &c.shear, springs[1]),
+            ("normal", Direction::Z, &c.normal, normal),
+            ("shear", Direction::X, &c.shear, shear),
         ]
         .into_iter()
         .enumerate()
@@ -205,7 +205,7 @@ impl Builder<'_> {
             dofs.push(Dof {
                 name: format!("{}.{name}.node", c.name),
                 kind: DofKind::Node {
-                    coupling: index,
+                    coupling,
                     direction,
                 },
             });
@@ -353,11 +353,7 @@ impl Builder<'_> {
     }
 
     /// `b.pitch_deg` in radians: only on a link (a support's frame has its own pitch).
-    pub(super) fn end_pitch(
-        &self,
-        key: &str,
-        c: &crate::model::posture::CouplingSpec,
-    ) -> Result<f64, LoadError> {
+    pub(super) fn end_pitch(&self, key: &str, c: &CouplingSpec) -> Result<f64, LoadError> {
         let Some(deg) = c.b.pitch_deg else {
             return Ok(0.0);
         };
@@ -380,7 +376,7 @@ impl Builder<'_> {
     pub(super) fn coupling_end(
         &self,
         key: &str,
-        c: &crate::model::posture::CouplingSpec,
+        c: &CouplingSpec,
         find: &dyn Fn(&str) -> Option<(BodyPoint, f64)>,
         supports: &[Support],
     ) -> Result<CouplingEnd, LoadError> {
