@@ -599,7 +599,7 @@ pub fn curve_figure(comparisons: &[&CurveComparison]) -> Option<Figure> {
     let mut magnitude = Vec::new();
     let mut phase = Vec::new();
     for (k, (posture, m, scaled)) in models.iter().enumerate() {
-        let (mag, ph) = model_series(k, posture, m, *scaled, cap, &u);
+        let (mag, ph) = model_series(k, posture, m, *scaled, cap, u);
         magnitude.extend(mag);
         phase.push(ph);
     }
