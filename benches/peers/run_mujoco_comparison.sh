@@ -9,7 +9,8 @@ cd "$(dirname "$0")/../.."
 FREQ=4
 OUT=${CARGO_TARGET_DIR:-target}/mujoco-comparison
 mkdir -p "$OUT"
-cargo build --release --quiet
+# --all-targets: the test build's feature set (without it rerun's tree is rebuilt with other features).
+cargo build --release --all-targets --quiet
 cargo bench --bench integrator --no-run --quiet 2>/dev/null || cargo bench --bench integrator --no-run
 # Private copies: the target directory may be shared with other builds.
 cp "${CARGO_TARGET_DIR:-target}/release/seatdyn" "$OUT/seatdyn"

@@ -19,7 +19,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 def cli_binary():
     path = pathlib.Path(os.environ.get("SEATDYN_BIN", ROOT / "target" / "release" / "seatdyn"))
     if not path.is_file():
-        raise RuntimeError(f"{path}: the CLI is not built (cargo build --release); the tests compare with it")
+        raise RuntimeError(f"{path}: the CLI is not built (cargo build --release --all-targets); the tests compare with it")
     return path
 
 

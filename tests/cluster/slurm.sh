@@ -82,7 +82,7 @@ trap cleanup EXIT
 trap 'exit 130' INT TERM
 
 [ "$(id -u)" -eq 0 ] || fail "needs root (apt-get install, munged, slurmctld, slurmd)"
-[ -x "$seatdyn" ] || fail "no seatdyn binary at $seatdyn: build it (cargo build --release) or set SEATDYN"
+[ -x "$seatdyn" ] || fail "no seatdyn binary at $seatdyn: build it (cargo build --release --all-targets) or set SEATDYN"
 
 # Daemons of an earlier run that was killed before its trap ran: their folder names them.
 for old in "$base"/seatdyn-slurm.*; do

@@ -159,14 +159,31 @@ impl<'a> Scene<'a> {
 
     /// Where colour scale `k` is drawn: a column in front of the body (+x), from its top down.
     fn scale_origin(&self, k: usize) -> [f64; 2] {
-        [self.bounds[2] + 0.25 + 0.75 * k as f64, self.bounds[3]]
+        [
+            self.bounds[2] + 0.25 + self.scale_spacing() * k as f64,
+            self.bounds[3],
+        ]
+    }
+
+    /// The distance between two colour-scale columns (m). Their labels have a width on screen, not in the
+    /// scene: a scene framed wider (a vehicle, 4 m) shows a metre smaller, so the columns move apart with
+    /// the scene's width or the second scale's title would be written over the first's.
+    fn scale_spacing(&self) -> f64 {
+        0.75 * self.label_scale()
+    }
+
+    /// How much larger than in an occupant's scene (about 1.5 m wide) the colour scales are drawn, so that
+    /// their labels, whose size is fixed on screen, keep apart in a wider scene.
+    fn label_scale(&self) -> f64 {
+        ((self.bounds[2] - self.bounds[0]) / 1.5).max(1.0)
     }
 
     /// An orbit eye on the −y side looking at the sagittal plane (+y into the screen, z up), far enough
     /// to frame the body, its supports and the colour scales.
     pub(super) fn side_camera(&self) -> EyeControls3D {
         let [x0, z0, x1, z1] = self.bounds;
-        let x1 = x1 + 0.5 + 0.75 * (self.scale_columns - 1) as f64; // the colour scales and their labels
+        // The colour scales and their labels.
+        let x1 = x1 + 0.5 + self.scale_spacing() * (self.scale_columns - 1) as f64;
         let (cx, cz) = (0.5 * (x0 + x1), 0.5 * (z0 + z1));
         let distance = 1.05 * (x1 - x0).max(z1 - z0) + 0.2;
         EyeControls3D::new()
@@ -305,7 +322,8 @@ impl<'a> Scene<'a> {
             (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         for (k, scale) in scales.iter().enumerate() {
             let [x, z] = self.scale_origin(k);
-            let at = |i: usize| [x as f32, y, (z - SWATCH_STEP * i as f64) as f32];
+            let step = SWATCH_STEP * self.label_scale();
+            let at = |i: usize| [x as f32, y, (z - step * i as f64) as f32];
             positions.push(at(0));
             colours.push(Color::from_rgb(235, 235, 235));
             radii.push(0.001f32);
@@ -313,7 +331,7 @@ impl<'a> Scene<'a> {
             for (i, (colour, label)) in scale.entries.iter().enumerate() {
                 positions.push(at(i + 1));
                 colours.push(*colour);
-                radii.push(SWATCH_RADIUS);
+                radii.push(SWATCH_RADIUS * self.label_scale() as f32);
                 labels.push(label.clone());
             }
         }
@@ -353,7 +371,7 @@ impl<'a> Scene<'a> {
     /// colour scale, apart from each other and from the body.
     fn tension_label_point(&self, row: usize) -> [f32; 3] {
         let [x, z] = self.scale_origin(0);
-        let z = z - SWATCH_STEP * 8.0 - LABEL_ROW * row as f64;
+        let z = z - (SWATCH_STEP * 8.0 + LABEL_ROW * row as f64) * self.label_scale();
         [x as f32, self.side_y as f32, z as f32]
     }
 

@@ -124,7 +124,8 @@ pub(super) fn magnitude_scale(max: f64, grey: &str, what: &str) -> ColourScale {
     let title = if what.is_empty() {
         "|normal force|".to_string()
     } else {
-        format!("{what}: |normal force|")
+        // Two lines: scales stand side by side, and a one-line title is wider than their spacing.
+        format!("{what}:\n|normal force|")
     };
     ColourScale { title, entries }
 }
