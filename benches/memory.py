@@ -14,9 +14,14 @@ Memory that stays flat as the duration grows is what streaming promises. The rec
 process: ru_maxrss counts what a child had before it became seatdyn (a fork of this script), so the script
 itself stays small (about 10 MB, below any run) and never loads numpy.
 
+- `ride`: `seatdyn ride` of the half car (postures/vehicles/half-car.yaml) on ISO 8608 class C at 20 m/s, in
+  the time domain (issue 19: a random road longer than one table is ridden as a whole number of periods of
+  one road, so memory is bounded however long the ride).
+
     python3 benches/memory.py                   # 60 s, 600 s, 3600 s, both excitations
     python3 benches/memory.py 28800             # add 8 h (about 7 minutes a run on one free core)
     python3 benches/memory.py --only file 28800
+    python3 benches/memory.py --only ride 28800   # the 8-hour ride (about 3 minutes on one free core)
     SEATDYN=path/to/seatdyn python3 benches/memory.py
 """
 import argparse
@@ -56,35 +61,41 @@ def write_record(path, duration_s):
 
 
 def run(excitation, duration_s):
-    """Wall time (s) and peak RSS (MB) of one `simulate` in its own child process."""
+    """Wall time (s) and peak RSS (MB) of one `simulate` (or, for excitation None, one `ride`) in its own
+    child process."""
     t0 = time.perf_counter()
-    child = subprocess.Popen(
-        [BIN, "simulate", "postures/normal-backrest-20.yaml", "--excitation", excitation,
-         "--duration", str(duration_s), "-o", "/dev/null"],
-        cwd=ROOT, stdout=subprocess.DEVNULL)
+    if excitation is None:
+        command = [BIN, "ride", "postures/vehicles/half-car.yaml", "--road", "iso8608:C", "--speed", "20",
+                   "--duration", str(duration_s)]
+    else:
+        command = [BIN, "simulate", "postures/normal-backrest-20.yaml", "--excitation", excitation,
+                   "--duration", str(duration_s), "-o", "/dev/null"]
+    child = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.DEVNULL)
     _, status, usage = os.wait4(child.pid, 0)
     child.returncode = os.waitstatus_to_exitcode(status)
     if child.returncode != 0:
-        raise SystemExit(f"seatdyn simulate --excitation {excitation} exited {child.returncode}")
+        raise SystemExit(f"seatdyn {command[1]} ({excitation or 'ride'}) exited {child.returncode}")
     return time.perf_counter() - t0, usage.ru_maxrss / 1024.0  # kB on Linux
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("durations", nargs="*", type=float, help="more durations (s)")
-    parser.add_argument("--only", choices=["random", "file"], help="one excitation only")
+    parser.add_argument("--only", choices=["random", "file", "ride"], help="one excitation (or the ride) only")
     parser.add_argument("--write-record", metavar="CSV", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.write_record:  # the child that writes a record (see the module comment)
         write_record(args.write_record, args.durations[0])
         return
     durations = sorted([60.0, 600.0, 3600.0] + args.durations)
-    kinds = [args.only] if args.only else ["random", "file"]
+    kinds = [args.only] if args.only else ["random", "file", "ride"]
     print(f"{'excitation':>10} {'simulated (s)':>14} {'wall (s)':>9} {'peak RSS (MB)':>14}", flush=True)
     with tempfile.TemporaryDirectory() as tmp:
         for d in durations:
             for kind in kinds:
-                if kind == "random":
+                if kind == "ride":
+                    spec = None
+                elif kind == "random":
                     spec = "seat:z=random(band=0.5:20,rms=1,seed=3)"
                 else:
                     path = os.path.join(tmp, "record.csv")

@@ -87,7 +87,18 @@ pub fn run(paths: &[PathBuf], args: &BatchArgs, report: Option<&Path>) -> anyhow
     let results = pool.install(|| sensitivity::run(&models, &plan, shard, &check, &tick))?;
     bar.finish_and_clear();
     let (checks, params) = sensitivity::rows(&results);
-    let failed_equilibrium = results.iter().filter(|r| r.error.is_some()).count();
+    let unstable = |r: &&sensitivity::VariantResult| {
+        r.error
+            .as_deref()
+            .is_some_and(|e| e.contains("statically unstable"))
+    };
+    let n_unstable = results.iter().filter(unstable).count();
+    if n_unstable > 0 {
+        eprintln!(
+            "warning: {n_unstable} of {count} variants are statically unstable (a motion grows away from the equilibrium): they have no FRF to judge and are left out of the statistics"
+        );
+    }
+    let failed_equilibrium = results.iter().filter(|r| r.error.is_some()).count() - n_unstable;
     let written = variants::write(report, &plan, args.shard, &checks, &params)?;
     eprintln!(
         "{count} variants x {} postures in {:.2} s ({failed_equilibrium} without equilibrium); wrote {}",
@@ -164,6 +175,7 @@ pub struct MergeArgs {
 
 /// Runs `seatdyn merge`.
 pub fn merge(args: &MergeArgs) -> anyhow::Result<()> {
+    seatdyn::output::ride::refuse_mixed_shards(&args.dirs)?;
     let written = if seatdyn::output::ride::holds_ride_shards(&args.dirs) {
         seatdyn::output::ride::merge_sweep(&args.dirs, &args.output)?
     } else {

@@ -27,6 +27,15 @@ pub struct CheckArgs {
 pub fn run(args: &CheckArgs) -> anyhow::Result<()> {
     let sys = super::load_system(&args.posture)?;
     let lin = linearise(&sys);
+    // `check` describes the posture: an unstable one is still described, and said to be unstable.
+    if let Err(e) = seatdyn::analysis::stability::check_stability(&sys.model, &lin) {
+        eprintln!("warning: {e}");
+    }
+    seatdyn::output::finite::ensure_finite(
+        &(&lin.static_forces, sys.model.total_mass(), &sys.equilibrium),
+        &args.posture.display().to_string(),
+        "the posture's masses, lengths or stiffnesses are far out of range",
+    )?;
     if args.json {
         say!("{}", serde_json::to_string_pretty(&json(&sys, &lin))?)?;
     } else {

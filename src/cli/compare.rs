@@ -51,6 +51,12 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<()> {
     };
     for p in &args.postures {
         let sys = super::load_system(p)?;
+        // Its peaks, 1-DoF fit and modes are those of a linear model: meaningless if it grows away.
+        seatdyn::analysis::stability::check_stability(
+            &sys.model,
+            &seatdyn::analysis::linearise(&sys),
+        )
+        .map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
         read.extend(&ReadFiles::of_model(&sys.model));
         super::refuse_inputs(&read, outputs())?;
         let (row, c) =

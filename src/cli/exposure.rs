@@ -52,6 +52,11 @@ pub fn run(args: &ExposureArgs) -> anyhow::Result<()> {
         third_octave: args.third_octave.is_some() || args.plot.is_some(),
     };
     let report = evaluate_record(&args.record, &request)?;
+    seatdyn::output::finite::ensure_finite(
+        &report,
+        &args.record.display().to_string(),
+        "a record of zeros (or a floor at rest under a SEAT value) has no crest factor or ratio; values far out of range are a unit error",
+    )?;
     print_summary(&report)?;
     if let Some(path) = &args.json {
         write_atomic(path, |w| {

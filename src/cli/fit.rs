@@ -112,15 +112,23 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
         .iter()
         .map(|t| Target::parse(t))
         .collect::<Result<Vec<_>, _>>()?;
-    anyhow::ensure!(args.starts >= 1, "--starts must be at least 1");
+    let max = seatdyn::validation::fit::MAX_STARTS;
+    anyhow::ensure!(
+        (1..=max).contains(&args.starts),
+        "--starts {}: 1 to {max} (each start is a whole Nelder–Mead search)",
+        args.starts
+    );
     let mut read = ReadFiles::of_model(&model);
     for t in &targets {
         if let TargetKind::Dataset(d) = &t.kind {
             read.add_as(&d.path, "a dataset");
+            read.add_as(&d.path.with_extension("yaml"), "a dataset's sidecar");
         }
     }
     // Refused before minutes of fitting, not after.
     super::refuse_inputs(&read, [output.as_path()])?;
+    seatdyn::output::atomic::ensure_replaceable(output)
+        .map_err(|e| anyhow::anyhow!("-o: {e}"))?;
     let dir = match output.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => std::path::Path::new("."),
@@ -131,6 +139,11 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
         output.display(),
         dir.display()
     );
+    // A fit matches the linear model's FRF, which an unstable posture does not have.
+    if let Ok(sys) = seatdyn::mechanics::System::new(model.clone()) {
+        seatdyn::analysis::stability::check_stability(&sys.model, &seatdyn::analysis::linearise(&sys))
+            .map_err(|e| anyhow::anyhow!("{}: {e}", posture.display()))?;
+    }
     let problem = FitProblem::new(model, params, targets)?;
     let options = FitOptions {
         starts: args.starts,
@@ -217,8 +230,18 @@ fn run_joint(spec: &Path, output_dir: Option<&Path>) -> anyhow::Result<()> {
     let outs: Vec<PathBuf> = (0..problem.models.len())
         .map(|p| joint_output_path(&problem, p))
         .collect();
-    // Refused before minutes of fitting, not after.
-    super::refuse_inputs(&read, outs.iter().map(PathBuf::as_path))?;
+    // Refused before minutes of fitting, not after: the postures and the report files beside them.
+    let reports: Vec<PathBuf> = ["fit-report.json", "fit-parameters.csv", "fit-terms.csv"]
+        .iter()
+        .map(|n| problem.spec.output.dir.join(n))
+        .collect();
+    super::refuse_inputs(&read, outs.iter().chain(&reports).map(PathBuf::as_path))?;
+    for m in &problem.models {
+        if let Ok(sys) = seatdyn::mechanics::System::new(m.clone()) {
+            seatdyn::analysis::stability::check_stability(&sys.model, &seatdyn::analysis::linearise(&sys))
+                .map_err(|e| anyhow::anyhow!("{}: {e}", m.posture_file.display()))?;
+        }
+    }
     let dir = &problem.spec.output.dir;
     std::fs::create_dir_all(dir)
         .map_err(|e| anyhow::anyhow!("cannot create the output folder {}: {e}", dir.display()))?;

@@ -82,7 +82,17 @@ pub fn run(args: &FrfArgs) -> anyhow::Result<()> {
 
 fn grid(args: &FrfArgs) -> anyhow::Result<Vec<f64>> {
     Ok(match (&args.freqs, &args.freq_lin, &args.freq_log) {
-        (Some(s), _, _) => frequencies::list(s)?,
+        (Some(s), _, _) => {
+            let list = frequencies::list(s)?;
+            if let Some(f) = list
+                .iter()
+                .enumerate()
+                .find_map(|(i, f)| list[..i].contains(f).then_some(f))
+            {
+                bail!("--freqs {s}: {f} Hz is given twice\n  hint: name each frequency once (each is a row)");
+            }
+            list
+        }
         (_, Some(s), _) => frequencies::linear(s)?,
         (_, _, Some(s)) => frequencies::logarithmic(s)?,
         _ => frequencies::logarithmic(DEFAULT_GRID)?,
@@ -139,6 +149,8 @@ fn measured(sys: &seatdyn::mechanics::System, args: &FrfArgs, freqs: &[f64]) -> 
     for w in exc.warnings() {
         eprintln!("warning: {w}");
     }
+    // An excitation above the step's Nyquist frequency would be measured at its alias, with coherence 1.
+    exc.check_nyquist(args.dt)?;
     // The output may not replace the measured record either.
     super::refuse_inputs(&super::read_files(&sys.model, &exc), args.output.as_deref())?;
     let opts = MeasureOptions {

@@ -88,13 +88,41 @@ pub fn is_broken_pipe(e: &anyhow::Error) -> bool {
     })
 }
 
-/// Refuses, before any work, every output in `outputs` that is one of the files the command read.
+/// Refuses, before any work, every output in `outputs` that is one of the files the command read, and
+/// two outputs that name one file.
 pub fn refuse_inputs<'a>(
     read: &ReadFiles,
     outputs: impl IntoIterator<Item = &'a Path>,
 ) -> anyhow::Result<()> {
-    for out in outputs {
+    let outputs: Vec<&Path> = outputs.into_iter().collect();
+    for out in &outputs {
         read.check(out)?;
+    }
+    seatdyn::output::guard::distinct_outputs(&outputs)?;
+    Ok(())
+}
+
+/// Refuses a report folder `dir` whose files `names` (written there) would replace a file the command
+/// read, or that is itself a folder the command reads from (`--dataset DIR`: the report's CSV files
+/// would become datasets of the next run).
+pub fn refuse_report_dir(
+    read: &ReadFiles,
+    dir: &Path,
+    names: &[&str],
+    read_dirs: &[&Path],
+) -> anyhow::Result<()> {
+    let same = |a: &Path, b: &Path| {
+        matches!((std::fs::canonicalize(a), std::fs::canonicalize(b)), (Ok(x), Ok(y)) if x == y)
+    };
+    if let Some(d) = read_dirs.iter().find(|d| same(dir, d)) {
+        anyhow::bail!(
+            "--report {}: it is the folder {} this command reads its inputs from\n  hint: write the report into a folder of its own: inputs are never overwritten",
+            dir.display(),
+            d.display()
+        );
+    }
+    for name in names {
+        read.check(&dir.join(name))?;
     }
     Ok(())
 }

@@ -101,6 +101,7 @@ pub fn run(args: &RideArgs) -> anyhow::Result<()> {
             .flatten()
             .map(|p| p.as_path()),
     )?;
+    refuse_report_and_warn_steps(args, &read, &roads)?;
     let speeds = parse_speeds(&args.speed).map_err(anyhow::Error::msg)?;
     if record.is_some() && roads.len() * speeds.len() != 1 {
         anyhow::bail!(
@@ -120,6 +121,14 @@ pub fn run(args: &RideArgs) -> anyhow::Result<()> {
         }
     };
     let vehicle = Vehicle::new(&sys)?;
+    // A linear result of a model that grows away from its equilibrium is meaningless; a time run is still
+    // what the nonlinear model does.
+    if let Err(e) = seatdyn::analysis::stability::check_stability(&sys.model, &vehicle.lin) {
+        if args.spectral {
+            return Err(e.into());
+        }
+        eprintln!("warning: {e}\n  (the ride is stepped in time, but the body will move away from the posture)");
+    }
     let plot_sensor = match &args.plot_sensor {
         Some(s) if sys.model.sensors.iter().any(|x| &x.name == s) => s.clone(),
         Some(s) => anyhow::bail!(
@@ -170,6 +179,7 @@ pub fn run(args: &RideArgs) -> anyhow::Result<()> {
         }
     };
     let elapsed = started.elapsed().as_secs_f64();
+    ensure_finite(&sys, &results)?;
     let rows: Vec<String> = results
         .iter()
         .flat_map(|(i, r)| files::csv_rows(*i, r))
@@ -203,6 +213,57 @@ pub fn run(args: &RideArgs) -> anyhow::Result<()> {
             results.len(),
             super::list_paths(&written)
         );
+    }
+    Ok(())
+}
+
+/// Refuses a `--report` folder whose files would replace an input, and warns of a profile that does not
+/// start at the vehicle's rest height (a step under every tyre at t = 0).
+fn refuse_report_and_warn_steps(
+    args: &RideArgs,
+    read: &ReadFiles,
+    roads: &[RoadSpec],
+) -> anyhow::Result<()> {
+    if let Some(dir) = &args.report {
+        let sfx = seatdyn::output::ride::shard_suffix(args.shard);
+        let names = [
+            format!("ride{sfx}.csv"),
+            format!("ride-plan{sfx}.json"),
+            "ride.svg".to_string(),
+        ];
+        let names: Vec<&str> = names.iter().map(String::as_str).collect();
+        super::refuse_report_dir(read, dir, &names, &[])?;
+    }
+    for road in roads {
+        if let RoadSpec::Profile(p) = road {
+            let z0 = p.start_elevation();
+            if z0 != 0.0 {
+                eprintln!(
+                    "warning: --road {}: the profile starts at {z0} m, but the vehicle stands at rest on z = 0: every tyre meets a step of {z0} m at t = 0\n  hint: give elevations relative to the start (subtract {z0} m)",
+                    road.label()
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Refuses results that hold a number that is not finite, naming it and the ride.
+fn ensure_finite(
+    sys: &seatdyn::mechanics::System,
+    results: &[(usize, RideResult)],
+) -> anyhow::Result<()> {
+    for (_, r) in results {
+        seatdyn::output::finite::ensure_finite(
+            r,
+            &format!(
+                "{} on road {} at {} m/s",
+                sys.model.posture_file.display(),
+                r.road.label(),
+                r.speed_m_s
+            ),
+            "an input far out of range (a unit error) or a model that cannot be evaluated gives this",
+        )?;
     }
     Ok(())
 }
@@ -293,6 +354,13 @@ fn print_summary(r: &RideResult) -> anyhow::Result<()> {
             s.seat_pan_a_w,
             s.floor_a_w,
             s.seat
+        )?;
+    }
+    if let Some((n, length)) = r.road_periods {
+        say!(
+            "  note: the road is {n} periods of one random road of {:.1} km (a table of one is bounded in memory); each period is an exact ISO 8608 sample, and the {:.1} s evaluated are all {n}",
+            length / 1e3,
+            r.duration_s.unwrap_or(0.0)
         )?;
     }
     for (c, f) in r.lift_off.iter().filter(|(_, f)| *f > 0.0) {

@@ -139,7 +139,13 @@ pub fn run_simulation(
     sink: &mut dyn FnMut(Sample) -> Result<(), SimulationError>,
 ) -> anyhow::Result<()> {
     let duration = args.duration.or(exc.natural_duration()).unwrap_or(10.0);
+    anyhow::ensure!(
+        args.dt > 0.0 && args.dt <= duration,
+        "--dt {:e}: a time step is positive and at most the duration ({duration} s): the run would have no step\n  hint: --dt 0.001 (the default)",
+        args.dt
+    );
     exc.check_nyquist(args.dt)?;
+    warn_output_aliasing(exc, args.dt, args.output_every);
     let input = |t: f64, u: &mut [f64], ud: &mut [f64], udd: &mut [f64]| exc.at(t, u, ud, udd);
     let defaults = SimulationOptions::default();
     let opts = SimulationOptions {
@@ -192,8 +198,31 @@ fn refuse_integrator_options(args: &SimulateArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Warns when keeping every `every`-th step samples the output below twice the excitation's highest
+/// frequency: the run itself is resolved, but the rows written alias it.
+fn warn_output_aliasing(exc: &Excitations, dt: f64, every: usize) {
+    let rate = 1.0 / (dt * every.max(1) as f64);
+    if let Some(f) = exc
+        .signals()
+        .iter()
+        .flatten()
+        .filter_map(|s| s.highest_frequency_hz())
+        .reduce(f64::max)
+        .filter(|f| *f > 0.5 * rate)
+    {
+        eprintln!(
+            "warning: --output-every {every}: the rows are written at {rate} Hz, below twice the excitation's {f} Hz: the written history aliases it (the run itself is resolved)\n  hint: --output-every {} or less",
+            ((0.5 / (f * dt)).floor() as usize).max(1)
+        );
+    }
+}
+
 /// Where `--record PATH` is written: a bare file name goes into `recordings/` (created when missing), a
 /// path with a directory part exactly there (see `seatdyn::output::recording::resolve_path`).
-pub fn recording_path(path: &Path) -> Result<PathBuf, seatdyn::output::recording::RecordingError> {
-    seatdyn::output::recording::resolve_path(path, Path::new(""))
+/// A device or FIFO is refused here, before the run: a recording is made whole and renamed into place.
+pub fn recording_path(path: &Path) -> anyhow::Result<PathBuf> {
+    let placed = seatdyn::output::recording::resolve_path(path, Path::new(""))?;
+    seatdyn::output::atomic::ensure_replaceable(&placed)
+        .map_err(|e| anyhow::anyhow!("--record: {e}"))?;
+    Ok(placed)
 }

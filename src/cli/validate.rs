@@ -56,12 +56,21 @@ pub fn run(args: &ValidateArgs) -> anyhow::Result<()> {
     );
     // Datasets first: a malformed file is an error (exit 2) before minutes of analysis.
     let datasets = load_datasets(&args.datasets)?;
+    if let Some(dir) = &args.report {
+        refuse_report_over_inputs(dir, &paths, &datasets, &args.datasets)?;
+    }
     let bar = progress_bar(paths.len());
     let mut responses = Vec::new();
     let mut softening_posture = None;
     for p in &paths {
         bar.set_message(p.display().to_string());
         let sys = super::load_system(p)?;
+        // Every check judges the linear model's FRF, which an unstable posture does not have.
+        seatdyn::analysis::stability::check_stability(
+            &sys.model,
+            &seatdyn::analysis::linearise(&sys),
+        )
+        .map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
         responses.push(posture_response(&sys));
         if sys.model.name == SOFTENING_POSTURE {
             softening_posture = Some(sys);
@@ -97,6 +106,43 @@ pub fn run(args: &ValidateArgs) -> anyhow::Result<()> {
         std::process::exit(1);
     }
     Ok(())
+}
+
+/// Refuses a report folder whose files would replace a posture, a URDF, a dataset or its sidecar, or
+/// that is a `--dataset` folder (its report CSVs would be read as datasets by the next run).
+fn refuse_report_over_inputs(
+    dir: &Path,
+    postures: &[PathBuf],
+    datasets: &[Dataset],
+    dataset_args: &[PathBuf],
+) -> anyhow::Result<()> {
+    let mut read = seatdyn::output::guard::ReadFiles::new();
+    for p in postures {
+        read.add_as(p, "a posture");
+        if let Ok(m) = seatdyn::model::Model::load(p) {
+            read.add_as(&m.urdf_file, "the model (URDF)");
+        }
+    }
+    for d in datasets {
+        read.add_as(&d.path, "a dataset");
+        read.add_as(&d.path.with_extension("yaml"), "a dataset's sidecar");
+    }
+    let mut names: Vec<String> = ["results.csv", "results.json", "curves.csv", "curves.json", "index.md"]
+        .map(String::from)
+        .to_vec();
+    if let Ok(entries) = std::fs::read_dir(dir.join("plots")) {
+        names.extend(
+            entries
+                .flatten()
+                .map(|e| format!("plots/{}", e.file_name().to_string_lossy())),
+        );
+    }
+    let names: Vec<&str> = names.iter().map(String::as_str).collect();
+    let dirs: Vec<&Path> = dataset_args
+        .iter()
+        .map(|d| if d.is_dir() { d.as_path() } else { d.parent().unwrap_or(Path::new(".")) })
+        .collect();
+    super::refuse_report_dir(&read, dir, &names, &dirs)
 }
 
 /// A bar over postures on stderr, drawn only when stderr is a terminal (batch logs stay clean).

@@ -198,8 +198,11 @@ pub struct ExposureReport {
     pub third_octave: Option<Vec<Vec<BandLevel>>>,
 }
 
-/// The lowest sampling rate evaluated (Hz): twice the 80 Hz upper limit of the ISO 2631-1 weightings.
+/// The lowest sampling rate of the 0.5–80 Hz weightings (Hz): twice their 80 Hz upper limit (each
+/// weighting's own: [`Weighting::min_sampling_rate_hz`]).
 pub const MIN_SAMPLING_RATE_HZ: f64 = 160.0;
+/// The shortest record evaluated (s): the running r.m.s. of the MTVV integrates over 1 s.
+pub const MIN_DURATION_S: f64 = 1.0;
 /// The highest sampling rate evaluated (Hz): far above any vibration record; a higher one is a unit error.
 pub const MAX_SAMPLING_RATE_HZ: f64 = 100_000.0;
 
@@ -223,12 +226,25 @@ pub fn evaluate_reader(
     request: &ExposureRequest,
 ) -> Result<ExposureReport, RecordError> {
     let fs = reader.sampling_rate_hz();
-    if !(MIN_SAMPLING_RATE_HZ..=MAX_SAMPLING_RATE_HZ).contains(&fs) {
+    // Each weighting's own band sets the rate: the 0.5–80 Hz weightings need 160 Hz, Wf (0.1–0.5 Hz,
+    // motion sickness) far less, so a 20 Hz ship-motion record can be judged with Wf.
+    let weightings: Vec<Weighting> = request
+        .signals
+        .iter()
+        .map(|s| s.weighting)
+        .chain(request.seat.iter().map(|s| s.weighting))
+        .collect();
+    let min_rate = weightings
+        .iter()
+        .map(|w| w.min_sampling_rate_hz())
+        .fold(0.0, f64::max);
+    if !(min_rate..=MAX_SAMPLING_RATE_HZ).contains(&fs) {
+        let names: Vec<String> = weightings.iter().map(|w| w.to_string()).collect();
         return Err(RecordError {
             path: reader.path().to_path_buf(),
             line: 0,
-            message: format!("the record is sampled at {fs:.6e} Hz; the weightings are evaluated for {MIN_SAMPLING_RATE_HZ} to {MAX_SAMPLING_RATE_HZ} Hz"),
-            hint: "ISO 2631-1 weights up to 80 Hz, so a record needs at least twice that rate (docs/iso2631.md gives the accuracy at each rate); check the time_s column's unit (seconds)".into(),
+            message: format!("the record is sampled at {fs:.6e} Hz; {} {} evaluated for {min_rate} to {MAX_SAMPLING_RATE_HZ} Hz", names.join(", "), if names.len() == 1 { "is" } else { "are" }),
+            hint: format!("a weighting needs twice the top of its frequency range ({} Hz here; docs/iso2631.md gives the accuracy at each rate); check the time_s column's unit (seconds)", min_rate / 2.0),
         });
     }
     let mut channels: Vec<(WeightingFilter, MetricsAccumulator)> = request
@@ -270,6 +286,15 @@ pub fn evaluate_reader(
             line: 0,
             message: format!("the metrics of `{column}` overflow (its values are too large for r.m.s. and VDV in f64)"),
             hint: "the signals must be accelerations in m/s²: check the column's unit and scale".into(),
+        });
+    }
+    let duration_s = metrics.first().map_or(0.0, |m| m.duration_s);
+    if duration_s < MIN_DURATION_S {
+        return Err(RecordError {
+            path: reader.path().to_path_buf(),
+            line: 0,
+            message: format!("the record lasts {duration_s} s; at least {MIN_DURATION_S} s is evaluated"),
+            hint: "ISO 2631-1's running r.m.s. (MTVV) alone takes 1 s, and the weighting filters start from rest: a shorter record has no a_w, VDV or MTVV to stand behind".into(),
         });
     }
     Ok(report(

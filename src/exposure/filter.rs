@@ -150,6 +150,28 @@ mod tests {
         (mag, phase)
     }
 
+    /// Each weighting at its own lowest sampling rate (issue 19): the worst error to the top of its
+    /// frequency range (80 Hz, or 0.5 Hz for Wf) and to fs/10, printed for docs/iso2631.md
+    /// (`--nocapture`). Wf at 5 Hz has its whole 0.1–0.5 Hz range within fs/10, where it is held to the
+    /// same 1.5 % and 2° as every weighting above.
+    #[test]
+    fn each_weighting_at_its_lowest_rate() {
+        for w in ALL_WEIGHTINGS {
+            let fs = w.min_sampling_rate_hz();
+            let top = if w == Weighting::Wf { 0.5 } else { 80.0 };
+            let (mt, pt) = worst_error(w, fs, top, DigitalDesign::Matched);
+            let (m10, p10) = worst_error(w, fs, fs / 10.0, DigitalDesign::Matched);
+            println!(
+                "| {w} | {fs} | {top} | {:.3} | {pt:.2} | {:.3} | {p10:.2} |",
+                100.0 * mt,
+                100.0 * m10
+            );
+            if w == Weighting::Wf {
+                assert!(mt < 0.015 && pt < 2.0, "Wf at {fs} Hz: {:.3} %, {pt:.2}°", 100.0 * mt);
+            }
+        }
+    }
+
     /// Prints the error table of docs/iso2631.md (`--nocapture`) and holds the matched design to it:
     /// within 1.5 % in magnitude and 2° in phase of the analytic weighting up to fs/10 (the 2° is Wf's, far
     /// above its 0.63 Hz band edge where its gain is below 1e-6; the others stay within 1°).

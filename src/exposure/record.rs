@@ -2,7 +2,6 @@
 //! columns, read one row at a time in constant memory. Simulation CSVs (`time_s,a_head_z,...`) are records.
 
 use std::collections::VecDeque;
-use std::fs::File;
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 
@@ -59,12 +58,15 @@ impl RecordReader {
     /// Opens `path` and selects the signal columns `wanted` (by header name); each row then yields
     /// `[time_s, wanted...]`. Columns not selected are not parsed.
     pub fn open(path: &Path, wanted: &[&str]) -> Result<Self, RecordError> {
-        let file = File::open(path).map_err(|e| RecordError {
-            path: path.to_path_buf(),
-            line: 0,
-            message: format!("cannot open: {e}"),
-            hint: "check the path of the record".into(),
-        })?;
+        // A record of any length is read as a stream, but it must end: a FIFO would wait for a writer,
+        // /dev/zero is one endless line.
+        let (file, _) =
+            crate::model::input::open_regular(path, "the record").map_err(|e| RecordError {
+                path: path.to_path_buf(),
+                line: 0,
+                message: e.to_string(),
+                hint: "check the path of the record".into(),
+            })?;
         Self::from_reader(
             path,
             Box::new(BufReader::with_capacity(1 << 20, file)),

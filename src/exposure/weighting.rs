@@ -38,6 +38,23 @@ pub enum Weighting {
     Wb,
 }
 
+impl Weighting {
+    /// The lowest sampling rate (Hz) a record judged with this weighting needs: twice the upper end of
+    /// its frequency range (ISO 2631-1: 0.5–80 Hz for Wk, Wd, Wc, We, Wj; ISO 2631-4 / ISO 8041 for Wb;
+    /// 0.1–0.5 Hz for Wf), so that the whole range is below the Nyquist frequency. For Wf that would be
+    /// 1 Hz, where its band-limiting low pass (0.63 Hz) is above Nyquist; it takes [`WF_MIN_RATE_HZ`],
+    /// the rate where its digital filter is as accurate as the others' at 160 Hz (docs/iso2631.md).
+    pub fn min_sampling_rate_hz(self) -> f64 {
+        match self {
+            Weighting::Wf => WF_MIN_RATE_HZ,
+            _ => crate::exposure::evaluate::MIN_SAMPLING_RATE_HZ,
+        }
+    }
+}
+
+/// The lowest sampling rate of Wf (Hz): see [`Weighting::min_sampling_rate_hz`].
+pub const WF_MIN_RATE_HZ: f64 = 5.0;
+
 /// Every weighting, in the order of ISO 2631-1 table 3 (then Wb).
 pub const ALL_WEIGHTINGS: [Weighting; 7] = [
     Weighting::Wk,

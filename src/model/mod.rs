@@ -6,6 +6,7 @@
 
 pub mod assembly;
 pub mod error;
+pub mod input;
 pub mod limits;
 pub mod parameters;
 pub mod posture;
@@ -454,20 +455,15 @@ pub const MAX_INPUT_BYTES: u64 = 4 << 20;
 
 /// Reads a model input file (`what`: `posture`, `URDF`), refusing one larger than [`MAX_INPUT_BYTES`].
 pub fn read_input(path: &Path, what: &str) -> Result<String, LoadError> {
-    let cannot =
-        |e: std::io::Error| LoadError::at(path, None, None, format!("cannot read the {what}: {e}"));
-    let size = std::fs::metadata(path).map_err(cannot)?.len();
-    if size > MAX_INPUT_BYTES {
-        return Err(LoadError::at(
-            path,
-            None,
-            None,
-            format!(
+    input::read_bounded(path, &format!("the {what}"), MAX_INPUT_BYTES).map_err(|e| {
+        let message = match e {
+            input::InputError::TooLarge { size, .. } => format!(
                 "the {what} is {:.1} MB; files over {} MB are refused (a {what} is a few kB: is this the right file?)",
                 size as f64 / 1e6,
                 MAX_INPUT_BYTES >> 20
             ),
-        ));
-    }
-    std::fs::read_to_string(path).map_err(cannot)
+            e => e.to_string(),
+        };
+        LoadError::at(path, None, None, message)
+    })
 }

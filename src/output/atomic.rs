@@ -66,8 +66,23 @@ pub fn resolve_links(path: &Path) -> io::Result<PathBuf> {
     )))
 }
 
+/// Refuses a destination that a temporary file cannot be renamed over without destroying it: a
+/// character device, a FIFO or a socket (after following links). The writers that must write whole before
+/// they replace (a recording, a fitted posture) call it before any work; [`Temporary::rename_to`] refuses
+/// such a destination again, whoever calls it.
+pub fn ensure_replaceable(path: &Path) -> io::Result<()> {
+    let target = resolve_links(path)?;
+    if is_stream(&target) {
+        return Err(io::Error::other(format!(
+            "{} is a character device, a FIFO or a socket: this output is made whole in a temporary file and renamed over its destination, which would replace the device; write it to a regular file",
+            path.display()
+        )));
+    }
+    Ok(())
+}
+
 /// Whether `path` is a character device, a FIFO or a socket: a stream to write into, not a file to replace.
-fn is_stream(path: &Path) -> bool {
+pub fn is_stream(path: &Path) -> bool {
     use std::os::unix::fs::FileTypeExt;
     fs::metadata(path).is_ok_and(|m| {
         let t = m.file_type();
@@ -104,8 +119,10 @@ impl Temporary {
         &self.path
     }
 
-    /// Renames the temporary file over `destination` (it is removed when the rename fails).
+    /// Renames the temporary file over `destination` (it is removed when the rename fails). A device, a
+    /// FIFO or a socket is never replaced ([`ensure_replaceable`]).
     pub fn rename_to(self, destination: &Path) -> io::Result<()> {
+        ensure_replaceable(destination)?;
         fs::rename(&self.path, destination)
     }
 }
@@ -215,6 +232,17 @@ mod tests {
         assert_eq!(reader.join().unwrap(), "through");
         use std::os::unix::fs::FileTypeExt;
         assert!(fs::metadata(&fifo).unwrap().file_type().is_fifo());
+    }
+
+    #[test]
+    fn a_device_or_fifo_is_never_renamed_over() {
+        let dir = tempfile::tempdir().unwrap();
+        let tmp = Temporary::new(Path::new("/dev/null"));
+        assert!(ensure_replaceable(Path::new("/dev/null")).is_err());
+        // The temporary sibling would be in /dev: not created here, only the refusal is checked.
+        let e = tmp.rename_to(Path::new("/dev/null")).unwrap_err();
+        assert!(e.to_string().contains("a character device"), "{e}");
+        assert!(ensure_replaceable(&dir.path().join("new.rrd")).is_ok());
     }
 
     #[test]

@@ -55,6 +55,14 @@ pub enum FittedPostureError {
         /// Why.
         message: String,
     },
+    /// The fitted posture is statically unstable: its FRFs, which the fit matched, describe nothing.
+    #[error("{}: not written: {source}", path.display())]
+    Unstable {
+        /// The output.
+        path: PathBuf,
+        /// The growing motion.
+        source: crate::analysis::stability::Unstable,
+    },
     /// The written posture gives another cost.
     #[error("{}: the written posture gives cost {written:e}, the fit {fitted:e}", path.display())]
     NotReproduced {
@@ -348,8 +356,22 @@ pub fn write_fitted(
             fitted: c,
         });
     }
+    check_fitted_stability(&reloaded.model, out)?;
     tmp.rename_to(&target)
         .map_err(|source| write_error(out, source))
+}
+
+/// Refuses a fitted posture that is statically unstable (a fit can drive a stiffness to its lower bound
+/// and the trunk over): a model without an equilibrium is left to the evaluation, which reports it.
+fn check_fitted_stability(model: &Model, out: &Path) -> Result<(), FittedPostureError> {
+    let Ok(sys) = crate::mechanics::System::new(model.clone()) else {
+        return Ok(());
+    };
+    crate::analysis::stability::check_stability(&sys.model, &crate::analysis::linearise(&sys))
+        .map_err(|source| FittedPostureError::Unstable {
+            path: out.to_path_buf(),
+            source,
+        })
 }
 
 fn write_error(out: &Path, source: std::io::Error) -> FittedPostureError {

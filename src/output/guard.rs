@@ -84,6 +84,59 @@ impl ReadFiles {
     }
 }
 
+/// Two outputs of one command that name one file: one would replace the other.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{} and {} are the same file: one output of this command would replace the other\n  hint: give each output its own file", first.display(), second.display())]
+pub struct SameOutput {
+    /// The first output given.
+    pub first: PathBuf,
+    /// The one that names the same file.
+    pub second: PathBuf,
+}
+
+/// What a path names: an existing file by identity, a file to be made by its absolute place. None for a
+/// character device, a FIFO or a socket (any number of outputs may stream into `/dev/null`).
+#[derive(PartialEq)]
+enum Identity {
+    Inode(u64, u64),
+    Place(PathBuf),
+}
+
+fn identity(path: &Path) -> Option<Identity> {
+    match std::fs::metadata(path) {
+        Ok(m) if m.is_file() || m.is_dir() => Some(Identity::Inode(m.dev(), m.ino())),
+        Ok(_) => None,
+        Err(_) => {
+            let parent = path
+                .parent()
+                .filter(|d| !d.as_os_str().is_empty())
+                .unwrap_or(Path::new("."));
+            let dir = std::fs::canonicalize(parent)
+                .or_else(|_| std::path::absolute(parent))
+                .unwrap_or_else(|_| parent.to_path_buf());
+            Some(Identity::Place(dir.join(path.file_name()?)))
+        }
+    }
+}
+
+/// Refuses two of `outputs` that name the same file (`-o x.csv --shapes ./x.csv`, a link, a file and the
+/// recording a bare name is placed as).
+pub fn distinct_outputs(outputs: &[&Path]) -> Result<(), SameOutput> {
+    let ids: Vec<Option<Identity>> = outputs.iter().map(|p| identity(p)).collect();
+    for (i, a) in ids.iter().enumerate() {
+        if let Some(j) = a
+            .as_ref()
+            .and_then(|a| ids[..i].iter().position(|b| b.as_ref() == Some(a)))
+        {
+            return Err(SameOutput {
+                first: outputs[j].to_path_buf(),
+                second: outputs[i].to_path_buf(),
+            });
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -107,5 +160,21 @@ mod tests {
         }
         assert!(read.check(&dir.path().join("new.csv")).is_ok());
         assert!(read.check(Path::new("/dev/null")).is_ok());
+    }
+
+    #[test]
+    fn two_outputs_naming_one_file_are_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let a = dir.path().join("a.csv");
+        let same = dir.path().join("sub/../a.csv");
+        std::fs::create_dir(dir.path().join("sub")).unwrap();
+        // Neither exists yet: compared by place.
+        assert!(distinct_outputs(&[&a, &same]).is_err());
+        std::fs::write(&a, "x").unwrap();
+        std::os::unix::fs::symlink(&a, dir.path().join("link.csv")).unwrap();
+        let e = distinct_outputs(&[&a, &dir.path().join("link.csv")]).unwrap_err();
+        assert!(e.to_string().contains("are the same file"), "{e}");
+        assert!(distinct_outputs(&[&a, &dir.path().join("b.csv")]).is_ok());
+        assert!(distinct_outputs(&[Path::new("/dev/null"), Path::new("/dev/null")]).is_ok());
     }
 }

@@ -3,6 +3,7 @@
 
 pub mod atomic;
 pub mod compare_csv;
+pub mod finite;
 pub mod fitted_posture;
 pub mod frf_csv;
 pub mod guard;

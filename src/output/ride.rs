@@ -203,6 +203,11 @@ pub struct RideShardPlan {
     pub digest: String,
 }
 
+/// The suffix of a shard's files (`-2-of-4`; empty for a whole sweep), for the files a sweep writes.
+pub fn shard_suffix(shard: Option<crate::validation::sensitivity::Shard>) -> String {
+    suffix(shard)
+}
+
 /// Writes a sweep's files into `dir` (a shard's when `shard` is given); returns the files written.
 pub fn write_sweep(
     dir: &Path,
@@ -241,15 +246,33 @@ pub fn write_sweep(
 
 /// Whether `dirs` hold ride shards (`ride-plan-K-of-N.json`) rather than batch shards.
 pub fn holds_ride_shards(dirs: &[PathBuf]) -> bool {
-    dirs.iter().any(|d| {
-        std::fs::read_dir(d).is_ok_and(|rd| {
-            rd.filter_map(Result::ok).any(|e| {
-                let name = e.file_name();
-                let name = name.to_string_lossy();
-                name.starts_with("ride-plan-") && name.ends_with(".json")
-            })
+    dirs.iter().any(|d| holds(d, "ride-plan-"))
+}
+
+/// Whether `dir` holds a shard plan `<prefix>K-of-N.json`.
+fn holds(dir: &Path, prefix: &str) -> bool {
+    std::fs::read_dir(dir).is_ok_and(|rd| {
+        rd.filter_map(Result::ok).any(|e| {
+            let name = e.file_name();
+            let name = name.to_string_lossy();
+            name.starts_with(prefix) && name.ends_with(".json")
         })
     })
+}
+
+/// Refuses folders that hold shards of both kinds (a ride sweep's and a batch's): merging one kind
+/// would silently leave the other out.
+pub fn refuse_mixed_shards(dirs: &[PathBuf]) -> Result<(), BatchError> {
+    let ride = dirs.iter().find(|d| holds(d, "ride-plan-"));
+    let batch = dirs.iter().find(|d| holds(d, "plan-"));
+    match (ride, batch) {
+        (Some(r), Some(b)) => Err(BatchError::Mismatch(format!(
+            "{} holds shards of a ride sweep (ride-plan-K-of-N.json) and {} shards of a batch (plan-K-of-N.json): one merge joins one study\n  hint: merge each study on its own",
+            r.display(),
+            b.display()
+        ))),
+        _ => Ok(()),
+    }
 }
 
 /// Joins the N shards of one sweep found in `dirs` into `out` (the unsharded run's files).

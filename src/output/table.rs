@@ -5,17 +5,20 @@ use std::path::Path;
 
 use super::atomic::write_atomic;
 
-/// Writes with `write` to `path` atomically, or to stdout when `path` is `None`.
+/// Writes with `write` to `path` atomically, or to stdout when `path` is `None`; a cell that is NaN or
+/// infinite fails the write ([`super::finite::FiniteCells`]).
 pub fn write_to<F>(path: Option<&Path>, write: F) -> io::Result<()>
 where
     F: FnOnce(&mut dyn Write) -> io::Result<()>,
 {
+    // Every table passes the finite-number guard on its way out: a NaN or inf cell is an error, and an
+    // atomic file is then not written at all.
     match path {
-        Some(p) => write_atomic(p, write),
+        Some(p) => write_atomic(p, |w| write(&mut super::finite::FiniteCells::new(w))),
         None => {
             let stdout = io::stdout();
             let mut lock = stdout.lock();
-            write(&mut lock)?;
+            write(&mut super::finite::FiniteCells::new(&mut lock))?;
             lock.flush()
         }
     }

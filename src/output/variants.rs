@@ -21,7 +21,7 @@ pub struct ShardPlan {
     /// This shard.
     pub shard: Shard,
     /// FNV-1a digests of the shard's two CSV files as written, so that `seatdyn merge` refuses a file
-    /// edited or cut afterwards (absent in shards of older versions: then only the rows are checked).
+    /// edited or cut afterwards (a plan without them, from an older version or edited, is refused).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub digests: Option<Digests>,
 }
@@ -323,8 +323,17 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Vec<PathBuf>, BatchError> {
         let expected: Vec<usize> = sp.shard.indices(sp.plan.variants).collect();
         complete(&cpath, sp.shard, c.iter().map(|r| r.variant), &expected)?;
         complete(&ppath, sp.shard, p.iter().map(|r| r.variant), &expected)?;
-        // What the rows cannot show (an edited value, a duplicated row) the digest does.
-        if let Some(d) = &sp.digests {
+        // What the rows cannot show (an edited value, a duplicated row) the digest does; a plan without
+        // digests (deleted, or of a version before them) cannot vouch for its files.
+        let Some(d) = &sp.digests else {
+            return Err(BatchError::Mismatch(format!(
+                "{} holds no digests of its files: they cannot be checked for edits; rerun array task {k} (`--shard {k}/{n}`)",
+                path.display(),
+                k = sp.shard.k,
+                n = sp.shard.n
+            )));
+        };
+        {
             for (file, want) in [(&cpath, &d.variants), (&ppath, &d.parameters)] {
                 if &digest_of(file)? != want {
                     return Err(BatchError::Mismatch(format!(

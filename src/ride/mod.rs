@@ -183,8 +183,12 @@ pub struct RideResult {
     pub speed_m_s: f64,
     /// `spectral` or `time`.
     pub method: &'static str,
-    /// The evaluated duration (time domain), s.
+    /// The evaluated duration (time domain), s: always the duration asked for (or, on a profile, until
+    /// the vehicle has passed it and settled).
     pub duration_s: Option<f64>,
+    /// A random road too long for one table is ridden as this many periods of one road (length m each).
+    #[serde(skip)]
+    pub road_periods: Option<(usize, f64)>,
     /// One entry per sensor and responding direction, in the model's order.
     pub sensors: Vec<SensorResult>,
     /// One entry per sensor with a translational response.

@@ -15,6 +15,9 @@ pub const DEFAULT_POINTS: usize = 2001;
 
 /// The fewest integration frequencies accepted (Simpson on fewer is too coarse for a resonance).
 pub const MIN_POINTS: usize = 101;
+/// The most frequencies of the spectral integration (each is one solve of the model, and every point is
+/// held): far beyond what converges (the default is exact to 1e-7).
+pub const MAX_POINTS: usize = 100_000;
 
 /// The frequencies (Hz) of the integration: `points` log-spaced from n_lo·v to n_hi·v (an odd count).
 pub fn grid(road: &Iso8608, speed: f64, points: usize) -> Vec<f64> {
@@ -136,14 +139,10 @@ pub fn ride(
     speed: f64,
     points: usize,
 ) -> Result<(Vec<SensorResult>, Vec<RoadLoad>), RideError> {
-    if !(speed.is_finite() && speed > 0.0) {
+    super::sweep::check_speed(speed).map_err(RideError::Options)?;
+    if !(MIN_POINTS..=MAX_POINTS).contains(&points) {
         return Err(RideError::Options(format!(
-            "speed {speed} m/s: a positive number"
-        )));
-    }
-    if points < MIN_POINTS {
-        return Err(RideError::Options(format!(
-            "--points {points}: at least {MIN_POINTS} frequencies (the default {DEFAULT_POINTS} integrates to 1e-7)"
+            "--points {points}: {MIN_POINTS} to {MAX_POINTS} frequencies (the default {DEFAULT_POINTS} integrates to 1e-7)"
         )));
     }
     let freqs = grid(road, speed, points);

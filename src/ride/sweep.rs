@@ -80,6 +80,7 @@ pub fn evaluate_observed(
     observe: &mut dyn FnMut(&Sample),
 ) -> Result<RideResult, RideError> {
     let mut lift_off = Vec::new();
+    let mut road_periods = None;
     let road_loads;
     let (sensors, duration, seed, name) = match method {
         RideMethod::Spectral { points } => {
@@ -113,6 +114,7 @@ pub fn evaluate_observed(
             let seed = matches!(road, RoadSpec::Iso8608(_)).then_some(seed);
             lift_off = r.lift_off;
             road_loads = r.road_loads;
+            road_periods = r.road_periods;
             (r.sensors, Some(r.duration_s), seed, "time")
         }
     };
@@ -123,6 +125,7 @@ pub fn evaluate_observed(
         speed_m_s: speed,
         method: name,
         duration_s: duration,
+        road_periods,
         comfort: super::comfort(&sensors),
         seat: super::seat(&sensors),
         sensors,
@@ -132,7 +135,32 @@ pub fn evaluate_observed(
     })
 }
 
-/// Speeds from `V` or `FROM:TO:STEP` (m/s, TO included when the steps reach it) or a comma list.
+/// The slowest speed a ride takes, m/s: slower, the road's band falls below the weightings' and a random
+/// road's longest wavelength takes longer than any ride to pass.
+pub const MIN_SPEED: f64 = 0.1;
+/// The fastest, m/s (the speed of sound): faster is a unit error (km/h for m/s is still below it).
+pub const MAX_SPEED: f64 = 340.0;
+/// The most speeds of one sweep.
+pub const MAX_SPEEDS: usize = 100_000;
+
+/// Refuses a speed outside [`MIN_SPEED`]–[`MAX_SPEED`] m/s.
+pub fn check_speed(v: f64) -> Result<(), String> {
+    if (MIN_SPEED..=MAX_SPEED).contains(&v) {
+        Ok(())
+    } else {
+        let v = if (1e-4..1e7).contains(&v.abs()) {
+            format!("{v}")
+        } else {
+            format!("{v:e}")
+        };
+        Err(format!(
+            "speed {v} m/s: a ride is from {MIN_SPEED} to {MAX_SPEED} m/s\n  hint: speeds are in m/s (72 km/h is 20 m/s)"
+        ))
+    }
+}
+
+/// Speeds from `V` or `FROM:TO:STEP` (m/s, TO included when the steps reach it) or a comma list, each
+/// within [`check_speed`]'s range; the count is checked before any list is made.
 pub fn parse_speeds(text: &str) -> Result<Vec<f64>, String> {
     let bad =
         || format!("--speed `{text}`: write V, V1,V2,… or FROM:TO:STEP in m/s, e.g. 20 or 10:40:5");
@@ -141,6 +169,10 @@ pub fn parse_speeds(text: &str) -> Result<Vec<f64>, String> {
             .parse::<f64>()
             .ok()
             .filter(|v| v.is_finite() && *v > 0.0)
+    };
+    let too_many = |n: f64| {
+        let n = if n < 1e12 { format!("{n:.0}") } else { format!("{n:.1e}") };
+        format!("--speed `{text}`: {n} speeds; at most {MAX_SPEEDS}\n  hint: a coarser step, or split the sweep with --shard")
     };
     let parts: Vec<&str> = text.split(':').collect();
     let speeds: Vec<f64> = match parts.as_slice() {
@@ -153,20 +185,25 @@ pub fn parse_speeds(text: &str) -> Result<Vec<f64>, String> {
             if b < a {
                 return Err(bad());
             }
-            let n = ((b - a) / h + 1e-9).floor() as usize;
-            (0..=n).map(|i| a + h * i as f64).collect()
+            let n = ((b - a) / h + 1e-9).floor();
+            if !(n < MAX_SPEEDS as f64) {
+                return Err(too_many(n + 1.0));
+            }
+            (0..=n as usize).map(|i| a + h * i as f64).collect()
         }
-        [list] => list
-            .split(',')
-            .map(|s| num(s).ok_or_else(bad))
-            .collect::<Result<_, _>>()?,
+        [list] => {
+            let n = list.split(',').count();
+            if n > MAX_SPEEDS {
+                return Err(too_many(n as f64));
+            }
+            list.split(',')
+                .map(|s| num(s).ok_or_else(bad))
+                .collect::<Result<_, _>>()?
+        }
         _ => return Err(bad()),
     };
-    if speeds.len() > 100_000 {
-        return Err(format!(
-            "--speed `{text}`: {} speeds; at most 100000",
-            speeds.len()
-        ));
+    if let Some(e) = speeds.iter().find_map(|&v| check_speed(v).err()) {
+        return Err(format!("--speed `{text}`: {e}"));
     }
     Ok(speeds)
 }

@@ -71,6 +71,19 @@ fn fade(t: f64, t_fade: f64) -> [f64; 3] {
     [0.5 * (1.0 - c), 0.5 * k * s, 0.5 * k * k * c]
 }
 
+/// The most nodes of a random road's table (2²⁰, 24 MB): a longer road is ridden as a whole number of
+/// periods of one shorter road, so memory is bounded however long the ride (issue 19).
+pub const ROAD_MAX_NODES: f64 = (1u64 << 20) as f64;
+
+/// Into how many equal periods a random road of `length` m whose band reaches `hi` cycle/m is cut so that
+/// each period's table has at most [`ROAD_MAX_NODES`] nodes. The evaluated window stays the whole length,
+/// a whole number of periods: a linear vehicle's mean square is still exactly the spectral sum, over the
+/// period's harmonics (Δn = periods/length instead of 1/length, far finer than the band's low end).
+pub fn road_periods(length: f64, hi: f64) -> f64 {
+    let nodes = length * hi * crate::analysis::excitation::random::NODES_PER_PERIOD;
+    (nodes / ROAD_MAX_NODES).ceil().max(1.0)
+}
+
 /// The road and its timing, ready to drive the axles.
 pub struct Drive {
     /// The sampled road.
@@ -81,6 +94,8 @@ pub struct Drive {
     pub window_start: f64,
     /// The evaluated duration, s.
     pub window: f64,
+    /// How many periods of the random road the window holds (1 for a profile).
+    pub periods: f64,
 }
 
 impl Drive {
@@ -103,8 +118,9 @@ impl Drive {
                 let duration = opts.duration.unwrap_or(super::sweep::DEFAULT_DURATION_S);
                 // A period shorter than the longest wavelength would drop the band's low end.
                 let longest = 1.0 / psd.band.0;
-                let road = RandomRoad::new(*psd, opts.seed, speed * duration)
-                    .filter(|_| speed * duration >= longest)
+                let periods = road_periods(speed * duration, psd.band.1);
+                let road = RandomRoad::new(*psd, opts.seed, speed * duration / periods)
+                    .filter(|r| r.length() >= longest)
                     .ok_or_else(|| {
                         RideError::Options(format!(
                             "--duration {duration}: {duration} s at {speed} m/s is {:.1} m of road, shorter than its longest wavelength {longest:.1} m\n  hint: ride at least {:.1} s (the default 600 s resolves the spectrum in steps of 1/600 Hz)",
@@ -112,12 +128,13 @@ impl Drive {
                             longest / speed
                         ))
                     })?;
-                let window = road.length() / speed;
+                let window = road.length() * periods / speed;
                 Ok(Drive {
                     road: Road::Random(road),
                     fade_s: FADE_IN_S,
                     window_start: FADE_IN_S + settle,
                     window,
+                    periods,
                 })
             }
             RoadSpec::Profile(p) => {
@@ -129,6 +146,7 @@ impl Drive {
                     fade_s: 0.0,
                     window_start: 0.0,
                     window,
+                    periods: 1.0,
                 })
             }
         }
@@ -162,6 +180,8 @@ pub struct TimeRide {
     pub lift_off: Vec<(String, f64)>,
     /// The dynamic load under every wheel.
     pub road_loads: Vec<RoadLoad>,
+    /// A random road ridden as several periods of one road: (periods, length of one, m).
+    pub road_periods: Option<(usize, f64)>,
 }
 
 /// Steps `sys` over the road and evaluates every responding sensor direction, handing every sample of
@@ -175,11 +195,7 @@ pub fn ride(
     opts: &TimeOptions,
     observe: &mut dyn FnMut(&Sample),
 ) -> Result<TimeRide, RideError> {
-    if !(speed.is_finite() && speed > 0.0) {
-        return Err(RideError::Options(format!(
-            "speed {speed} m/s: a positive number"
-        )));
-    }
+    super::sweep::check_speed(speed).map_err(RideError::Options)?;
     let fs = 1.0 / opts.dt;
     if !(crate::exposure::evaluate::MIN_SAMPLING_RATE_HZ..=1e5).contains(&fs) {
         return Err(RideError::Options(format!(
@@ -188,7 +204,14 @@ pub fn ride(
         )));
     }
     let max_lag = axles.iter().map(|a| a.lag_m).fold(0.0, f64::max);
+    check_sampling(spec, speed, opts.dt)?;
     let drive = Drive::new(spec, speed, opts, max_lag, settle_time(lin))?;
+    if drive.window < opts.dt {
+        return Err(RideError::Options(format!(
+            "--duration {}: shorter than one time step ({} s): nothing would be evaluated\n  hint: ride at least a few seconds (ISO 2631-1's running r.m.s. alone takes 1 s)",
+            drive.window, opts.dt
+        )));
+    }
     let n_inputs = sys.model.inputs.len();
     let input = |t: f64, u: &mut [f64], ud: &mut [f64], udd: &mut [f64]| {
         for a in axles {
@@ -289,5 +312,42 @@ pub fn ride(
         duration_s: count as f64 * opts.dt,
         lift_off,
         road_loads,
+        road_periods: (drive.periods > 1.0).then(|| {
+            (
+                drive.periods as usize,
+                drive.window * speed / drive.periods,
+            )
+        }),
     })
+}
+
+/// Refuses a road the time step cannot resolve: a random road whose band reaches above the Nyquist
+/// frequency 1/(2 dt) at `speed` (it would alias), or a bump, step or pothole that passes under a wheel
+/// in less than two steps (the steps would fall beside it).
+fn check_sampling(spec: &RoadSpec, speed: f64, dt: f64) -> Result<(), RideError> {
+    let nyquist = 0.5 / dt;
+    let (what, top_hz) = match spec {
+        RoadSpec::Iso8608(psd) => (
+            format!(
+                "the road's band reaches {} cycle/m, {} Hz at {speed} m/s",
+                psd.band.1,
+                psd.band.1 * speed
+            ),
+            psd.band.1 * speed,
+        ),
+        RoadSpec::Profile(p) => match p.feature_length() {
+            Some(l) => (
+                format!("the {} of {l} m passes under a wheel in {} s at {speed} m/s", spec.label(), l / speed),
+                speed / l,
+            ),
+            None => return Ok(()),
+        },
+    };
+    if top_hz > nyquist {
+        return Err(RideError::Options(format!(
+            "--dt {dt}: {what}, beyond the Nyquist frequency {nyquist} Hz of the time step: the steps would not see it\n  hint: use --dt {:e} or smaller",
+            0.5 / top_hz
+        )));
+    }
+    Ok(())
 }

@@ -35,9 +35,12 @@ impl Spectrum {
     /// lines starting with `#` are skipped).
     pub fn load(path: impl AsRef<Path>) -> Result<Spectrum, LoadError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            LoadError::at(path, None, None, format!("cannot read the spectrum: {e}"))
-        })?;
+        let text = crate::model::input::read_bounded(
+            path,
+            "the spectrum",
+            crate::model::input::MAX_TABLE_BYTES,
+        )
+        .map_err(|e| LoadError::at(path, None, None, e.to_string()))?;
         Spectrum::parse(path, &text)
     }
 

@@ -223,15 +223,16 @@ impl Dataset {
     pub fn load(csv_path: impl AsRef<Path>) -> Result<Dataset, LoadError> {
         let path = csv_path.as_ref();
         let yaml_path = path.with_extension("yaml");
-        let yaml = std::fs::read_to_string(&yaml_path).map_err(|e| {
-            LoadError::at(&yaml_path, None, None, format!("cannot read the sidecar of {}: {e}", path.display())).hint(
+        use crate::model::input::{read_bounded, MAX_TABLE_BYTES, MAX_TEXT_BYTES};
+        let yaml = read_bounded(&yaml_path, &format!("the sidecar of {}", path.display()), MAX_TEXT_BYTES).map_err(|e| {
+            LoadError::at(&yaml_path, None, None, e.to_string()).hint(
                 "every dataset CSV needs a sidecar <stem>.yaml next to it with at least `quantity`, \
                  `posture` and `source` (docs/validation.md)",
             )
         })?;
         let side = parse_sidecar(&yaml_path, &yaml)?;
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| LoadError::at(path, None, None, format!("cannot read: {e}")))?;
+        let text = read_bounded(path, "the dataset", MAX_TABLE_BYTES)
+            .map_err(|e| LoadError::at(path, None, None, e.to_string()))?;
         let curve = parse_csv(path, &text, side.wpd_dataset.as_deref())?;
         check_curve(path, &curve)?;
         let postures = side.posture.into_vec();
@@ -378,6 +379,31 @@ fn parse_sidecar(path: &Path, text: &str) -> Result<Sidecar, LoadError> {
             "posture",
             format!("posture `{p}` is listed twice"),
             "list each posture once",
+        ));
+    }
+    // A criterion that is NaN, negative or (for a share or a goodness of fit) above 1 can never pass or
+    // always does: it is a typo, not a criterion.
+    let a = &side.acceptance;
+    let criteria = [
+        ("max_rms_error", a.max_rms_error, f64::INFINITY),
+        ("max_peak_frequency_error_hz", a.max_peak_frequency_error_hz, f64::INFINITY),
+        ("max_peak_magnitude_error", a.max_peak_magnitude_error, f64::INFINITY),
+        ("min_goodness_of_fit", a.min_goodness_of_fit, 1.0),
+        ("max_relative_rms_error", a.max_relative_rms_error, f64::INFINITY),
+        ("max_relative_peak_magnitude_error", a.max_relative_peak_magnitude_error, f64::INFINITY),
+        ("min_within_range_fraction", a.min_within_range_fraction, 1.0),
+    ];
+    if let Some((name, v, top)) = criteria
+        .iter()
+        .find_map(|&(n, v, top)| v.filter(|v| !(v.is_finite() && *v >= 0.0 && *v <= top)).map(|v| (n, v, top)))
+    {
+        return Err(at(
+            name,
+            format!(
+                "`acceptance.{name}: {v}` is not a criterion: it must be a finite number ≥ 0{}",
+                if top.is_finite() { " and ≤ 1" } else { "" }
+            ),
+            "state the criterion as the source gives it, or leave it out (the comparison is then informational)",
         ));
     }
     if side.acceptance.mass_scaled && side.body_mass_kg.is_none() {

@@ -267,7 +267,22 @@ fn one_variant(
             parameters.push((model.name.clone(), p.path.clone(), v));
         }
         match System::new(m) {
-            Ok(s) => systems.push(s),
+            // A variant that grows away from its equilibrium has no FRF to judge: it is reported as not
+            // evaluated, as one without an equilibrium is.
+            Ok(s) => match crate::analysis::stability::check_stability(
+                &s.model,
+                &crate::analysis::linearise(&s),
+            ) {
+                Ok(()) => systems.push(s),
+                Err(e) => {
+                    error = Some(format!(
+                        "{}: statically unstable (e-folding time {:.3} s)",
+                        model.name,
+                        1.0 / e.growth_rate
+                    ));
+                    break;
+                }
+            },
             Err(e) => {
                 error = Some(format!("{}: no equilibrium: {e}", model.name));
                 break;

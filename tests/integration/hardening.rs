@@ -33,6 +33,7 @@ const POSTURE: &str = "postures/example-upright.yaml";
 const URDF: &str = "models/example-seated-5seg.urdf";
 const RECORD: &str = "record.csv";
 const REFUSED: &str = "inputs are never overwritten";
+const QUARTER: &str = "postures/vehicles/quarter-car.yaml";
 
 #[rustfmt::skip]
 fn cases() -> Vec<Case> {
@@ -91,6 +92,66 @@ fn cases() -> Vec<Case> {
         case("exposure of a 1 MHz record", &["exposure", "fast.csv", "--signal", "a:Wk"], 2, &["sampled at 1", "160 to 100000 Hz"]),
         case("exposure of values that overflow", &["exposure", "huge.csv", "--signal", "a:Wk"], 2, &["overflow", "m/s²"]),
         case("exposure for 1e9 hours", &["exposure", RECORD, "--signal", "a:Wk", "--exposure-h", "1e9"], 2, &["at most 24"]),
+        // Issue 19, data loss: no output replaces an input, a device or a FIFO, or another output.
+        case("fit -o a dataset's sidecar", &["fit", POSTURE, "--target", "dataset:ds/curve.csv", "--param", "joints.neck.damping=1:100", "--max-iters", "2", "--starts", "1", "-o", "ds/curve.yaml"], 2, &["is a dataset's sidecar", REFUSED]),
+        case("ride --report over its road", &["ride", QUARTER, "--road", "csv:D/ride.csv", "--speed", "20", "--report", "D"], 2, &["is the road profile", REFUSED]),
+        case("validate --report into its dataset folder", &["validate", POSTURE, "--dataset", "ds", "--report", "ds"], 2, &["is the folder ds this command reads its inputs from"]),
+        case("validate --report over its dataset", &["validate", POSTURE, "--dataset", "rep/results.csv", "--report", "rep"], 2, &["reads its inputs from"]),
+        case("simulate --record a FIFO", &["simulate", POSTURE, "--excitation", "seat:z=sine(freq=4,accel=1)", "--duration", "0.1", "--record", "./fifo"], 2, &["--record: ./fifo is a character device, a FIFO or a socket"]),
+        case("modes --record a FIFO", &["modes", POSTURE, "--record", "./fifo"], 2, &["a FIFO or a socket"]),
+        case("ride --record a FIFO", &["ride", QUARTER, "--road", "bump:height=0.05,length=0.5", "--speed", "10", "--record", "./fifo"], 2, &["a FIFO or a socket"]),
+        case("fit -o a FIFO", &["fit", POSTURE, "--target", "am_peak_hz=5", "--param", "joints.neck.damping=1:100", "--max-iters", "2", "--starts", "1", "-o", "fifo"], 2, &["-o: fifo is a character device, a FIFO or a socket"]),
+        case("simulate -o and --record one file", &["simulate", POSTURE, "--excitation", "seat:z=sine(freq=4,accel=1)", "--duration", "0.1", "-o", "recordings/x.rrd", "--record", "x.rrd"], 2, &["are the same file"]),
+        case("modes -o and --shapes one file", &["modes", POSTURE, "-o", "x.csv", "--shapes", "./x.csv"], 2, &["x.csv and ./x.csv are the same file"]),
+        case("ride --json and -o one file", &["ride", QUARTER, "--road", "bump:height=0.05,length=0.5", "--speed", "10", "--json", "x.json", "-o", "x.json"], 2, &["are the same file"]),
+        case("exposure --json and --third-octave one file", &["exposure", RECORD, "--signal", "a:Wk", "--json", "x.json", "--third-octave", "x.json"], 2, &["are the same file"]),
+        // Aborts: counts are checked before anything is allocated.
+        case("fit --starts 1e12", &["fit", POSTURE, "--target", "am_peak_hz=5", "--param", "joints.neck.damping=1:100", "--starts", "1000000000000", "-o", "out.yaml"], 2, &["--starts 1000000000000: 1 to 10000"]),
+        case("ride --points 1e12", &["ride", QUARTER, "--road", "C", "--speed", "20", "--spectral", "--points", "1000000000000"], 2, &["101 to 100000 frequencies"]),
+        case("ride --speed 1:1e9:1e-9", &["ride", QUARTER, "--road", "C", "--speed", "1:1e9:1e-9", "--spectral"], 2, &["speeds; at most 100000"]),
+        case("ride --speed 10:40:1e-8", &["ride", QUARTER, "--road", "C", "--speed=10:40:1e-8", "--spectral"], 2, &["speeds; at most 100000"]),
+        case("ride --speed 10:40:5e-300", &["ride", QUARTER, "--road", "C", "--speed=10:40:5e-300", "--spectral"], 2, &["speeds; at most 100000"]),
+        case("exposure of /dev/zero", &["exposure", "/dev/zero", "--signal", "a:Wk"], 2, &["the record is not a regular file (a character device)"]),
+        // Endless waits: nothing but a regular file is opened.
+        case("ride on a road of /dev/zero", &["ride", QUARTER, "--road", "csv:/dev/zero", "--speed", "20"], 2, &["/dev/zero:0: the road profile is not a regular file (a character device)"]),
+        case("compare with a spectrum of /dev/zero", &["compare", POSTURE, "--spectrum", "/dev/zero"], 2, &["the spectrum is not a regular file"]),
+        case("fit --spec /dev/zero", &["fit", "--spec", "/dev/zero"], 2, &["the fit spec is not a regular file"]),
+        case("a dataset that links to /dev/zero", &["validate", POSTURE, "--dataset", "zero"], 2, &["the dataset is not a regular file"]),
+        case("ride on a road of a FIFO", &["ride", QUARTER, "--road", "csv:fifo", "--speed", "20"], 2, &["the road profile is not a regular file (a FIFO)"]),
+        case("exposure of a FIFO", &["exposure", "fifo", "--signal", "a:Wk"], 2, &["the record is not a regular file (a FIFO)"]),
+        case("compare with a spectrum of a FIFO", &["compare", POSTURE, "--spectrum", "fifo"], 2, &["the spectrum is not a regular file (a FIFO)"]),
+        case("a measured excitation of a FIFO", &["simulate", POSTURE, "--excitation", "seat:z=file(path=fifo,column=a)"], 2, &["not a regular file"]),
+        // Stability everywhere: warned where the answer still means something, refused where not.
+        case("check of an unstable posture warns", &["check", "unstable.yaml"], 0, &["warning: posture `example-upright` is statically unstable"]),
+        case("compare of an unstable posture", &["compare", "unstable.yaml"], 2, &["unstable.yaml: posture `example-upright` is statically unstable"]),
+        case("validate of an unstable posture", &["validate", "unstable.yaml"], 2, &["statically unstable"]),
+        case("fit of an unstable posture", &["fit", "unstable.yaml", "--target", "am_peak_hz=5", "--param", "joints.neck.damping=1:100", "-o", "out.yaml"], 2, &["statically unstable"]),
+        case("unstable variants of a batch", &["validate", "unstable.yaml", "--variants", "2", "--vary", "joints.*=±1", "--report", "mc"], 0, &["warning: 2 of 2 variants are statically unstable"]),
+        // Numbers that cannot be right.
+        case("ride at 1e6 m/s", &["ride", QUARTER, "--road", "C", "--speed", "1e6", "--duration", "1"], 2, &["from 0.1 to 340 m/s"]),
+        case("ride at 1e-300 m/s", &["ride", QUARTER, "--road", "C", "--speed=1e-300", "--spectral"], 2, &["from 0.1 to 340 m/s"]),
+        case("ride at 1e300 m/s", &["ride", QUARTER, "--road", "C", "--speed=1e300", "--spectral"], 2, &["from 0.1 to 340 m/s"]),
+        case("a road band to 1e6 cycle/m", &["ride", QUARTER, "--road", "iso8608:gd=256e-6,hi=1e6", "--speed", "20", "--duration", "60"], 2, &["the band is 0.001 ≤ lo < hi ≤ 100 cycle/m"]),
+        case("a road band from 1e-300 cycle/m", &["ride", QUARTER, "--road", "iso8608:gd=256e-6,lo=1e-300", "--speed", "20", "--spectral"], 2, &["the band is"]),
+        case("a road of gd 1e300", &["ride", QUARTER, "--road", "iso8608:gd=1e300", "--speed", "20", "--spectral"], 2, &["at most 1 m³"]),
+        case("a road the step cannot resolve", &["ride", QUARTER, "--road", "iso8608:gd=256e-6,hi=100", "--speed", "20", "--duration", "10"], 2, &["beyond the Nyquist frequency 500 Hz", "--dt 2.5e-4"]),
+        case("a ride shorter than one step", &["ride", QUARTER, "--road", "bump:height=0.05,length=0.5", "--speed", "20", "--duration", "1e-9"], 2, &["shorter than one time step"]),
+        case("a bump between two steps", &["ride", QUARTER, "--road", "bump:height=0.05,length=0.001", "--speed", "20"], 2, &["the bump of 0.001 m passes under a wheel in 0.00005 s", "--dt 2.5e-5"]),
+        case("a profile that starts above the road", &["ride", QUARTER, "--road", "polyline:0,0.5;10,0.5", "--speed", "20", "--duration", "0.5"], 0, &["warning: --road polyline: the profile starts at 0.5 m", "subtract 0.5 m"]),
+        case("a road key given twice", &["ride", QUARTER, "--road", "bump:height=0.05,height=0.1,length=0.5", "--speed", "10"], 2, &["`height` is given twice"]),
+        case("frf --freqs with a frequency twice", &["frf", POSTURE, "--freqs", "5,5"], 2, &["5 Hz is given twice"]),
+        case("exposure of a record of two rows", &["exposure", "two.csv", "--signal", "a:Wk"], 2, &["the record lasts", "at least 1 s is evaluated"]),
+        case("a sidecar criterion of NaN", &["validate", POSTURE, "--dataset", "nan"], 2, &["`acceptance.max_relative_rms_error: NaN` is not a criterion"]),
+        case("a sidecar criterion below zero", &["validate", POSTURE, "--dataset", "neg"], 2, &["`acceptance.max_relative_rms_error: -1` is not a criterion"]),
+        // Sampling.
+        case("frf --nonlinear of an aliased sine", &["frf", POSTURE, "--nonlinear", "--excitation", "seat:z=sine(freq=30,accel=1)", "--dt", "0.02"], 2, &["above the Nyquist frequency 25", "--dt 0.016"]),
+        case("simulate a 400 Hz record at dt 0.01", &["simulate", POSTURE, "--excitation", "seat:z=file(path=r400.csv,column=a)", "--dt", "0.01", "--duration", "1"], 2, &["above the Nyquist frequency 50"]),
+        case("a pulse shorter than a step", &["simulate", POSTURE, "--excitation", "seat:z=pulse(peak=10,duration=0.0001,start=0.00045)", "--duration", "0.01"], 2, &["reaches 10000 Hz", "--dt 0.00005"]),
+        case("a time step longer than the run", &["simulate", POSTURE, "--excitation", "seat:z=pulse(peak=1,duration=0.1)", "--duration", "1", "--dt", "1e300"], 2, &["--dt 1e300: a time step is positive and at most the duration"]),
+        case("--output-every that aliases the output", &["simulate", POSTURE, "--excitation", "seat:z=sine(freq=300,accel=1)", "--duration", "0.05", "--dt", "0.0005", "--output-every", "10"], 0, &["warning: --output-every 10", "aliases it", "--output-every 3 or less"]),
+        // Each weighting's band sets the rate.
+        case("exposure of a 20 Hz record with Wf", &["exposure", "ship.csv", "--signal", "a:Wf"], 0, &[]),
+        case("exposure of a 20 Hz record with Wk", &["exposure", "ship.csv", "--signal", "a:Wk"], 2, &["Wk is evaluated for 160 to 100000 Hz"]),
     ]
 }
 
@@ -176,17 +237,77 @@ fn scratch() -> tempfile::TempDir {
         let posture = example.replace("example-seated-5seg.urdf", &format!("{name}.urdf"));
         write(dir.path(), &format!("postures/{name}.yaml"), &posture);
     }
+    issue_19_fixtures(dir.path());
     record("slow.csv", 0.5, 1.0);
     record("fast.csv", 1e-6, 1.0);
     record("huge.csv", 1e-3, 1e300);
     dir
 }
 
-fn inputs(dir: &Path) -> Vec<Vec<u8>> {
-    [POSTURE, URDF, RECORD]
-        .iter()
-        .map(|f| std::fs::read(dir.join(f)).unwrap())
-        .collect()
+/// What issue 19's rows read: the quarter car, a road profile, a FIFO, datasets (one linking to /dev/zero,
+/// two with criteria that are no criteria), records at 400 Hz, 20 Hz and of two rows.
+fn issue_19_fixtures(dir: &Path) {
+    for f in [QUARTER, "models/vehicles/quarter-car.urdf"] {
+        write(dir, f, &read(f));
+    }
+    let road: String = (0..200).map(|i| format!("{},{}\n", i as f64 * 0.5, 0.002 * (i % 5) as f64)).collect();
+    write(dir, "D/ride.csv", &format!("distance_m,elevation_m\n0,0\n{road}").replace("0,0\n0,0\n", "0,0\n"));
+    let _ = Command::new("mkfifo").arg(dir.join("fifo")).status();
+    let curve = "data/biodynamics/curves/wang-rakheja-boileau-2004-nvf-am";
+    let (csv, yaml) = (read(format!("{curve}.csv")), read(format!("{curve}.yaml")));
+    write(dir, "ds/curve.csv", &csv);
+    write(dir, "ds/curve.yaml", &yaml);
+    write(dir, "rep/results.csv", &csv);
+    write(dir, "rep/results.yaml", &yaml);
+    write(dir, "zero/curve.yaml", &yaml);
+    std::os::unix::fs::symlink("/dev/zero", dir.join("zero/curve.csv")).unwrap();
+    for (name, value) in [("nan", ".nan"), ("neg", "-1")] {
+        write(dir, &format!("{name}/curve.csv"), &csv);
+        let edited = yaml.replace("max_relative_rms_error: 0.10", &format!("max_relative_rms_error: {value}"));
+        assert_ne!(edited, yaml, "the sidecar's criterion is where this test expects it");
+        write(dir, &format!("{name}/curve.yaml"), &edited);
+    }
+    let rows = |n: usize, rate: f64, f: f64| -> String {
+        (0..n)
+            .map(|i| {
+                let t = i as f64 / rate;
+                format!("{t},{}\n", (2.0 * std::f64::consts::PI * f * t).sin())
+            })
+            .collect()
+    };
+    write(dir, "r400.csv", &format!("time_s,a\n{}", rows(2000, 400.0, 150.0)));
+    write(dir, "ship.csv", &format!("time_s,a\n{}", rows(2000, 20.0, 0.2)));
+    write(dir, "two.csv", "time_s,a\n0,1\n0.001,1\n");
+}
+
+/// Every file and FIFO under `dir` with its bytes (None for a FIFO): after a row, each must still be there,
+/// of the same kind, with the same bytes.
+fn inputs(dir: &Path) -> Vec<(std::path::PathBuf, Option<Vec<u8>>)> {
+    let mut out = Vec::new();
+    let mut todo = vec![dir.to_path_buf()];
+    while let Some(d) = todo.pop() {
+        for e in std::fs::read_dir(&d).unwrap().flatten() {
+            let (path, t) = (e.path(), e.file_type().unwrap());
+            if t.is_dir() {
+                todo.push(path);
+            } else if t.is_file() {
+                out.push((path.clone(), Some(std::fs::read(&path).unwrap())));
+            } else if !t.is_symlink() {
+                out.push((path, None));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+fn unchanged(before: &[(std::path::PathBuf, Option<Vec<u8>>)]) -> bool {
+    use std::os::unix::fs::FileTypeExt;
+    before.iter().all(|(path, bytes)| match bytes {
+        Some(b) => std::fs::symlink_metadata(path).is_ok_and(|m| m.is_file())
+            && std::fs::read(path).is_ok_and(|now| &now == b),
+        None => std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_fifo()),
+    })
 }
 
 fn seatdyn(dir: &Path, args: &[&str]) -> Command {
@@ -261,7 +382,7 @@ fn run_case(c: &Case) -> Result<(), String> {
     if err.contains("panicked") {
         wrong.push("panicked".into());
     }
-    if inputs(dir.path()) != before {
+    if !unchanged(&before) {
         wrong.push("an input file changed".into());
     }
     if wrong.is_empty() {
@@ -381,4 +502,31 @@ fn a_streamed_file_excitation_equals_the_former_global_spline() {
         assert!(worst.iter().all(|w| *w <= 1e-12), "{name}: {worst:?}");
         assert!(signal.check_read().is_ok());
     }
+}
+
+/// Issue 19, rule 1: a random road longer than one table is ridden whole, as a whole number of periods of
+/// one road (each an exact ISO 8608 sample), and says so; its a_w is still the spectral one (the quarter
+/// car does not lift off on this road: it is linear, and a whole number of periods is exact).
+#[test]
+fn a_ride_longer_than_one_road_table_is_evaluated_whole() {
+    let dir = scratch();
+    let road = "iso8608:gd=256e-6,hi=20";
+    let args = ["ride", QUARTER, "--road", road, "--speed", "5"];
+    let time = [&args[..], &["--duration", "1100", "--dt", "0.004", "--json", "t.json"]].concat();
+    let out = seatdyn(dir.path(), &time).output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{out:?}");
+    assert!(
+        text.contains("1100.0 s evaluated") && text.contains("the road is 2 periods of one random road of 2.8 km"),
+        "{text}"
+    );
+    let spectral = [&args[..], &["--spectral", "--json", "s.json"]].concat();
+    assert!(seatdyn(dir.path(), &spectral).status().unwrap().success());
+    let a_w = |f: &str| -> f64 {
+        let v: serde_json::Value = serde_json::from_str(&read(dir.path().join(f))).unwrap();
+        v["sensors"][0]["a_w"].as_f64().unwrap()
+    };
+    let (t, s) = (a_w("t.json"), a_w("s.json"));
+    assert_eq!(serde_json::from_str::<serde_json::Value>(&read(dir.path().join("t.json"))).unwrap()["duration_s"], 1100.0);
+    assert!((t / s - 1.0).abs() < 0.02, "time {t} vs spectral {s}");
 }

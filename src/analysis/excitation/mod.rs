@@ -237,13 +237,18 @@ impl Signal {
     }
 
     /// The highest frequency the signal holds (Hz): a sine's, a sweep's end, a random band's upper edge;
-    /// `None` for a pulse or a record, whose content is not band-limited by construction.
+    /// about 1/T for a pulse of duration T; a record's own Nyquist frequency (what it can hold).
     pub fn highest_frequency_hz(&self) -> Option<f64> {
         match &self.kind {
             Kind::Sine(s) => Some(s.omega / (2.0 * std::f64::consts::PI)),
             Kind::Sweep(s) => Some(s.f0.max(s.f1)),
             Kind::Random { table, .. } => Some(table.hi),
-            Kind::Pulse(_) | Kind::File { .. } => None,
+            // A pulse of duration T holds its content below about 1/T: shorter than two steps, the steps
+            // fall beside it.
+            Kind::Pulse(p) => Some(1.0 / p.duration),
+            // A record may hold anything up to its own Nyquist frequency (less the round-off of its mean
+            // interval): a coarser step would alias it.
+            Kind::File { record, .. } => Some(record.nyquist_hz() * (1.0 - 1e-9)),
         }
     }
 

@@ -125,8 +125,11 @@ fn component_range(lo: f64, hi: f64, df: f64) -> Option<(usize, usize)> {
 pub(crate) struct RandomTable {
     pub h: f64,
     pub period: f64,
-    /// (D, D', D'') at each node.
-    nodes: Vec<[f64; 3]>,
+    /// D, D' and D'' at each node, in three arrays: they are the transforms' own buffers, so building
+    /// the table never holds a second copy of it (a long road's table is the largest thing a ride keeps).
+    d: Vec<f64>,
+    v: Vec<f64>,
+    a: Vec<f64>,
     /// Number of sine components.
     pub components: usize,
     /// The band's upper edge (Hz).
@@ -168,15 +171,30 @@ impl RandomTable {
         // A real sum Σ Im(Xₖ e^{iθ}) is the inverse DFT of the Hermitian Zₖ = −iXₖ/2, Z_{n−k} = conj(Zₖ);
         // two real sums share one transform as its real and imaginary parts (D and D''), D' takes another.
         let fft = InverseFft::new(n);
-        let mut re = vec![0.0; n];
-        let mut im = vec![0.0; n];
-        let mut re2 = vec![0.0; n];
-        let mut im2 = vec![0.0; n];
-        for (i, phi) in phases.iter().enumerate() {
+        let harmonic = |i: usize| {
             let k = k_lo + i;
             let w = 2.0 * PI * k as f64 * df;
-            let amp = amp(k as f64 * df, df);
-            let (s, c) = phi.sin_cos();
+            (k, w, amp(k as f64 * df, df), phases[i].sin_cos())
+        };
+        // D' first, alone: its imaginary part is round-off and goes before D and D'' are made, so at most
+        // four arrays of n exist at once and three stay.
+        let mut re2 = vec![0.0; n];
+        let mut im2 = vec![0.0; n];
+        for i in 0..count {
+            let (k, w, amp, (s, c)) = harmonic(i);
+            // D' = Im(X' e^{iθ}) with X' = −i·amp/ω·e^{iφ}: Hermitian −iX'/2 = −amp/(2ω)·e^{iφ}.
+            let vscale = -0.5 * amp / w;
+            re2[k] = vscale * c;
+            im2[k] = vscale * s;
+            re2[n - k] = vscale * c;
+            im2[n - k] = -vscale * s;
+        }
+        fft.run(&mut re2, &mut im2);
+        drop(im2);
+        let mut re = vec![0.0; n];
+        let mut im = vec![0.0; n];
+        for i in 0..count {
+            let (k, w, amp, (s, c)) = harmonic(i);
             // −iX/2 for X = amp·e^{iφ}·(1, −1/ω², ...): (Im X/2, −Re X/2).
             let (ar, ai) = (0.5 * amp * s, -0.5 * amp * c); // D''
             let dscale = -1.0 / (w * w);
@@ -185,20 +203,14 @@ impl RandomTable {
             im[k] = ai + dr;
             re[n - k] = ar + di;
             im[n - k] = -ai + dr;
-            // D' = Im(X' e^{iθ}) with X' = −i·amp/ω·e^{iφ}: Hermitian −iX'/2 = −amp/(2ω)·e^{iφ}.
-            let vscale = -0.5 * amp / w;
-            re2[k] = vscale * c;
-            im2[k] = vscale * s;
-            re2[n - k] = vscale * c;
-            im2[n - k] = -vscale * s;
         }
         fft.run(&mut re, &mut im);
-        fft.run(&mut re2, &mut im2);
-        let nodes: Vec<[f64; 3]> = (0..n).map(|j| [im[j], re2[j], re[j]]).collect();
         Some(RandomTable {
             h: period / n as f64,
             period,
-            nodes,
+            d: im,
+            v: re2,
+            a: re,
             components: count,
             hi,
         })
@@ -206,13 +218,14 @@ impl RandomTable {
 
     /// (D, D', D'') at t by quintic Hermite interpolation (exact at the nodes, C², consistent).
     pub fn at(&self, t: f64) -> [f64; 3] {
-        let n = self.nodes.len();
+        let n = self.d.len();
         let x = (t / self.h).rem_euclid(n as f64);
         let j = (x.floor() as usize).min(n - 1);
         let s = x - j as f64;
         let h = self.h;
-        let [d0, v0, a0] = self.nodes[j];
-        let [d1, v1, a1] = self.nodes[(j + 1) % n];
+        let node = |j: usize| (self.d[j], self.v[j], self.a[j]);
+        let (d0, v0, a0) = node(j);
+        let (d1, v1, a1) = node((j + 1) % n);
         let c0 = d0;
         let c1 = h * v0;
         let c2 = 0.5 * h * h * a0;

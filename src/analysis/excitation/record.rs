@@ -600,6 +600,14 @@ impl Record {
         windows: Windows,
     ) -> Result<Record, RecordError> {
         let cannot = |e: std::io::Error| (None, format!("cannot read the record: {e}"), None);
+        // Asked before opening: opening a FIFO would wait for a writer.
+        if !std::fs::metadata(path).map_err(cannot)?.is_file() {
+            return Err((
+                None,
+                "not a regular file: a measured record is read more than once (its means are removed before the run)".into(),
+                Some("save the record to a file first".into()),
+            ));
+        }
         let file = File::open(path).map_err(cannot)?;
         if !file.metadata().map_err(cannot)?.is_file() {
             return Err((
@@ -651,6 +659,11 @@ impl Record {
     /// Length of the record (last sample time − first), s.
     pub fn length(&self) -> f64 {
         self.summary.length
+    }
+
+    /// Half the record's mean sampling rate (Hz): the highest frequency it can hold.
+    pub fn nyquist_hz(&self) -> f64 {
+        0.5 * (self.summary.samples - 1) as f64 / self.summary.length
     }
 
     /// The largest |acceleration| of the samples, mean removed (m/s²).

@@ -41,6 +41,13 @@ pub enum RoadError {
     Csv(#[from] ProfileError),
 }
 
+/// The largest Gd(n₀) of a random road, m³ (about four times class H's geometric mean).
+pub const MAX_GD: f64 = 1.0;
+/// The waviness w a random road may have.
+pub const WAVINESS_RANGE: (f64, f64) = (0.5, 5.0);
+/// The spatial band a random road may have (cycle/m): wavelengths of 1 km to 1 cm.
+pub const BAND_RANGE: (f64, f64) = (1e-3, 100.0);
+
 /// How a `--road` is written.
 pub const ROAD_HINT: &str = "write iso8608:C (class A–H), iso8608:gd=256e-6,w=2[,lo=0.011,hi=2.83] (Gd(n₀) in m³ at n₀ = 0.1 cycle/m), bump:height=0.05,length=0.5[,at=2], step:height=0.03[,length=0.1,at=2], pothole:depth=0.05,length=0.4[,at=2], polyline:0,0;10,0.05;20,0 (distance m, elevation m), or csv:PROFILE.csv (distance_m,elevation_m); several classes for a sweep as A,B,C";
 
@@ -115,8 +122,20 @@ fn parse_iso(rest: &str) -> Result<RoadSpec, String> {
             kv[3].unwrap_or(iso8608::DEFAULT_BAND.1),
         ),
     };
-    if !(r.gd_n0 > 0.0 && r.waviness > 0.0 && r.band.0 > 0.0 && r.band.1 > r.band.0) {
-        return Err("gd and w must be positive and 0 < lo < hi (cycle/m)".into());
+    // ISO 8608's classes span Gd(n₀) = 16e-6 (A) to 0.26 m³ (H), its waviness is 2 (measured roads
+    // 1.5–3.5) and its band 0.011–2.83 cycle/m: far outside, the numbers are a unit error and overflow.
+    let (gd_max, w_range, band) = (MAX_GD, WAVINESS_RANGE, BAND_RANGE);
+    if !(r.gd_n0 > 0.0 && r.gd_n0 <= gd_max) {
+        return Err(format!("gd={}: Gd(n₀) is above 0 and at most {gd_max} m³ (class H is 0.26 m³)", r.gd_n0));
+    }
+    if !(w_range.0..=w_range.1).contains(&r.waviness) {
+        return Err(format!("w={}: the waviness is {} to {} (ISO 8608: 2)", r.waviness, w_range.0, w_range.1));
+    }
+    if !(band.0 <= r.band.0 && r.band.0 < r.band.1 && r.band.1 <= band.1) {
+        return Err(format!(
+            "lo={}, hi={}: the band is {} ≤ lo < hi ≤ {} cycle/m (ISO 8608: 0.011 to 2.83; wavelengths {} km to {} cm)",
+            r.band.0, r.band.1, band.0, band.1, 1e-3 / band.0, 100.0 / band.1
+        ));
     }
     Ok(RoadSpec::Iso8608(r))
 }
@@ -186,6 +205,9 @@ fn key_values(text: &str, keys: &[&str]) -> Result<Vec<Option<f64>>, String> {
             k.trim(),
             keys.join(", ")
         ))?;
+        if out[i].is_some() {
+            return Err(format!("`{}` is given twice", k.trim()));
+        }
         out[i] = Some(
             v.trim()
                 .parse::<f64>()

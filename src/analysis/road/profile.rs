@@ -93,6 +93,23 @@ impl Profile {
         }
     }
 
+    /// The length of a bump, step or pothole (m): what the time step must resolve. None for a polyline
+    /// (its corners are steps of slope at any sampling).
+    pub fn feature_length(&self) -> Option<f64> {
+        match self {
+            Profile::Bump { length, .. }
+            | Profile::Step { length, .. }
+            | Profile::Pothole { length, .. } => Some(*length),
+            Profile::Polyline { .. } => None,
+        }
+    }
+
+    /// The elevation under a wheel before the profile starts (m): the vehicle stands at rest on z = 0,
+    /// so anything else is a step under every tyre at t = 0.
+    pub fn start_elevation(&self) -> f64 {
+        self.at(f64::NEG_INFINITY)[0]
+    }
+
     /// The distance beyond which the profile no longer changes (m).
     pub fn end(&self) -> f64 {
         match self {
@@ -151,7 +168,12 @@ pub fn read_profile_csv(path: &Path) -> Result<Profile, ProfileError> {
         message,
         hint: CSV_HINT.into(),
     };
-    let text = std::fs::read_to_string(path).map_err(|e| err(0, format!("cannot read: {e}")))?;
+    let text = crate::model::input::read_bounded(
+        path,
+        "the road profile",
+        crate::model::input::MAX_TABLE_BYTES,
+    )
+    .map_err(|e| err(0, e.to_string()))?;
     parse_profile_csv(&text).map_err(|(line, message)| err(line, message))
 }
 

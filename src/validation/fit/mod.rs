@@ -116,6 +116,9 @@ pub(crate) fn usage(message: impl Into<String>, hint: impl Into<String>) -> FitE
     }
 }
 
+/// The most starts of one fit (each is a whole Nelder–Mead search; the starts are held in memory).
+pub const MAX_STARTS: usize = 10_000;
+
 /// The fit's frequency grid: 0.5 to 20 Hz in 0.1 Hz steps. It starts at 0.5 Hz because the 1-DoF
 /// normalisation is at 0.5 Hz; it is 10 times coarser than validation's 0.01 Hz grid (the peaks are
 /// interpolated, and the 1-DoF fit's f0 and ζ move by < 0.1 % between the two grids on the example).

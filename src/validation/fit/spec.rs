@@ -184,9 +184,8 @@ impl FitSpec {
     /// Loads and checks a spec file (the postures and datasets are loaded by [`super::JointProblem`]).
     pub fn load(path: impl AsRef<Path>) -> Result<FitSpec, LoadError> {
         let file = path.as_ref().to_path_buf();
-        let text = std::fs::read_to_string(&file).map_err(|e| {
-            LoadError::at(&file, None, None, format!("cannot read: {e}")).hint(HINT)
-        })?;
+        let text = crate::model::input::read_bounded(&file, "the fit spec", crate::model::input::MAX_TEXT_BYTES)
+            .map_err(|e| LoadError::at(&file, None, None, e.to_string()).hint(HINT))?;
         let raw: RawSpec = serde_yaml::from_str(&text).map_err(|e| {
             let msg = e.to_string();
             let msg = msg.split(" at line ").next().unwrap_or(&msg).to_string();
@@ -214,8 +213,11 @@ impl FitSpec {
                 "give at least one term: {posture: NAME, dataset: curve.csv}",
             ));
         }
-        if raw.starts == 0 {
-            return Err(at("starts".into()).error("`starts` must be at least 1", "starts: 4"));
+        if raw.starts == 0 || raw.starts > super::MAX_STARTS {
+            return Err(at("starts".into()).error(
+                &format!("`starts` must be 1 to {} (each start is a whole search)", super::MAX_STARTS),
+                "starts: 4",
+            ));
         }
         let postures = raw
             .postures
