@@ -358,7 +358,7 @@ fn print_summary(r: &RideResult) -> anyhow::Result<()> {
     }
     if let Some((n, length)) = r.road_periods {
         say!(
-            "  note: the road is {n} periods of one random road of {:.1} km (a table of one is bounded in memory); each period is an exact ISO 8608 sample, and the {:.1} s evaluated are all {n}",
+            "  note: the road is {n} periods of one random road of {:.1} km (a table of one is bounded in memory); each period is an exact ISO 8608 sample, and the {:.1} s evaluated are the {n} periods whole",
             length / 1e3,
             r.duration_s.unwrap_or(0.0)
         )?;
