@@ -149,10 +149,10 @@ fn measured(sys: &seatdyn::mechanics::System, args: &FrfArgs, freqs: &[f64]) -> 
     for w in exc.warnings() {
         eprintln!("warning: {w}");
     }
-    // An excitation above the step's Nyquist frequency would be measured at its alias, with coherence 1.
-    exc.check_nyquist(args.dt)?;
     // The output may not replace the measured record either.
     super::refuse_inputs(&super::read_files(&sys.model, &exc), args.output.as_deref())?;
+    // An excitation above the step's Nyquist frequency would be measured at its alias, with coherence 1.
+    exc.check_nyquist(args.dt)?;
     let opts = MeasureOptions {
         duration: args.duration,
         dt: args.dt,

@@ -524,7 +524,7 @@ fn a_ride_longer_than_one_road_table_is_evaluated_whole() {
     assert!(seatdyn(dir.path(), &spectral).status().unwrap().success());
     let a_w = |f: &str| -> f64 {
         let v: serde_json::Value = serde_json::from_str(&read(dir.path().join(f))).unwrap();
-        v["sensors"][0]["a_w"].as_f64().unwrap()
+        v["sensors"]["body"]["z"]["a_w"].as_f64().unwrap()
     };
     let (t, s) = (a_w("t.json"), a_w("s.json"));
     assert_eq!(serde_json::from_str::<serde_json::Value>(&read(dir.path().join("t.json"))).unwrap()["duration_s"], 1100.0);
