@@ -142,7 +142,7 @@ pub fn ride(
     super::sweep::check_speed(speed).map_err(RideError::Options)?;
     if !(MIN_POINTS..=MAX_POINTS).contains(&points) {
         return Err(RideError::Options(format!(
-            "--points {points}: {MIN_POINTS} to {MAX_POINTS} frequencies (the default {DEFAULT_POINTS} integrates to 1e-7)"
+            "--points {points}: at least {MIN_POINTS} and at most {MAX_POINTS} frequencies (the default {DEFAULT_POINTS} integrates to 1e-7)"
         )));
     }
     let freqs = grid(road, speed, points);

@@ -107,7 +107,7 @@ fn cases() -> Vec<Case> {
         case("exposure --json and --third-octave one file", &["exposure", RECORD, "--signal", "a:Wk", "--json", "x.json", "--third-octave", "x.json"], 2, &["are the same file"]),
         // Aborts: counts are checked before anything is allocated.
         case("fit --starts 1e12", &["fit", POSTURE, "--target", "am_peak_hz=5", "--param", "joints.neck.damping=1:100", "--starts", "1000000000000", "-o", "out.yaml"], 2, &["--starts 1000000000000: 1 to 10000"]),
-        case("ride --points 1e12", &["ride", QUARTER, "--road", "C", "--speed", "20", "--spectral", "--points", "1000000000000"], 2, &["101 to 100000 frequencies"]),
+        case("ride --points 1e12", &["ride", QUARTER, "--road", "C", "--speed", "20", "--spectral", "--points", "1000000000000"], 2, &["at least 101 and at most 100000 frequencies"]),
         case("ride --speed 1:1e9:1e-9", &["ride", QUARTER, "--road", "C", "--speed", "1:1e9:1e-9", "--spectral"], 2, &["speeds; at most 100000"]),
         case("ride --speed 10:40:1e-8", &["ride", QUARTER, "--road", "C", "--speed=10:40:1e-8", "--spectral"], 2, &["speeds; at most 100000"]),
         case("ride --speed 10:40:5e-300", &["ride", QUARTER, "--road", "C", "--speed=10:40:5e-300", "--spectral"], 2, &["speeds; at most 100000"]),
