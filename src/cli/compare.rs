@@ -27,7 +27,7 @@ pub struct CompareArgs {
     /// The transmissibility (under seat:z) the SEAT value weights, e.g. `T_head_z`; default the seat
     /// pan (`T_seat_pan_z` when the posture has such a sensor, else the rigid seat pan, SEAT = 1).
     #[arg(long, requires = "spectrum")]
-    pub seat_response: Option<String>,
+    pub seat_response: Option<seatdyn::model::QuantityId>,
 }
 
 /// Runs `seatdyn compare`.
@@ -52,7 +52,7 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<()> {
     for p in &args.postures {
         let sys = super::load_system(p)?;
         // Its peaks, 1-DoF fit and modes are those of a linear model: meaningless if it grows away.
-        seatdyn::analysis::stability::check_stability(
+        seatdyn::analysis::linear::stability::check_stability(
             &sys.model,
             &seatdyn::analysis::linearise(&sys),
         )
@@ -80,9 +80,30 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<()> {
     }
     super::write_output(args.output.as_deref(), |w| write_csv(w, &rows))?;
     if let Some(path) = &args.plot {
-        seatdyn::output::plots::write_svg(path, &seatdyn::output::plots::compare_figure(&curves))
+        let svg =
+            seatdyn::output::plots::render_svg(&seatdyn::output::plots::compare_figure(&curves))
+                .map_err(|e| anyhow::anyhow!("cannot draw {}: {e}", path.display()))?;
+        seatdyn::output::atomic::write_atomic(path, |w| w.write_all(svg.as_bytes()))
             .with_context(|| format!("cannot write {}", path.display()))?;
-        eprintln!("plot written to {}", path.display());
+        // The page beside the plot: the plot inline, the table, links to the files beside it.
+        let mut csv = Vec::new();
+        write_csv(&mut csv, &rows)?;
+        let name = |p: &std::path::Path| p.file_name().map(|n| n.to_string_lossy().into_owned());
+        let beside = args
+            .output
+            .as_deref()
+            .filter(|o| o.parent() == path.parent())
+            .and_then(name);
+        let page = seatdyn::output::compare_csv::compare_page(
+            &String::from_utf8_lossy(&csv),
+            &svg,
+            &name(path).unwrap_or_default(),
+            beside.as_deref(),
+        );
+        let html = path.with_extension("html");
+        seatdyn::output::atomic::write_atomic(&html, |w| w.write_all(page.as_bytes()))
+            .with_context(|| format!("cannot write {}", html.display()))?;
+        eprintln!("plot written to {} and {}", path.display(), html.display());
     }
     Ok(())
 }

@@ -127,8 +127,7 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
     }
     // Refused before minutes of fitting, not after.
     super::refuse_inputs(&read, [output.as_path()])?;
-    seatdyn::output::atomic::ensure_replaceable(output)
-        .map_err(|e| anyhow::anyhow!("-o: {e}"))?;
+    seatdyn::output::atomic::ensure_replaceable(output).map_err(|e| anyhow::anyhow!("-o: {e}"))?;
     let dir = match output.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => std::path::Path::new("."),
@@ -141,8 +140,11 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
     );
     // A fit matches the linear model's FRF, which an unstable posture does not have.
     if let Ok(sys) = seatdyn::mechanics::System::new(model.clone()) {
-        seatdyn::analysis::stability::check_stability(&sys.model, &seatdyn::analysis::linearise(&sys))
-            .map_err(|e| anyhow::anyhow!("{}: {e}", posture.display()))?;
+        seatdyn::analysis::linear::stability::check_stability(
+            &sys.model,
+            &seatdyn::analysis::linearise(&sys),
+        )
+        .map_err(|e| anyhow::anyhow!("{}: {e}", posture.display()))?;
     }
     let problem = FitProblem::new(model, params, targets)?;
     let options = FitOptions {
@@ -238,8 +240,11 @@ fn run_joint(spec: &Path, output_dir: Option<&Path>) -> anyhow::Result<()> {
     super::refuse_inputs(&read, outs.iter().chain(&reports).map(PathBuf::as_path))?;
     for m in &problem.models {
         if let Ok(sys) = seatdyn::mechanics::System::new(m.clone()) {
-            seatdyn::analysis::stability::check_stability(&sys.model, &seatdyn::analysis::linearise(&sys))
-                .map_err(|e| anyhow::anyhow!("{}: {e}", m.posture_file.display()))?;
+            seatdyn::analysis::linear::stability::check_stability(
+                &sys.model,
+                &seatdyn::analysis::linearise(&sys),
+            )
+            .map_err(|e| anyhow::anyhow!("{}: {e}", m.posture_file.display()))?;
         }
     }
     let dir = &problem.spec.output.dir;

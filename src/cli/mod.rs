@@ -33,23 +33,15 @@ use seatdyn::output::guard::ReadFiles;
 /// Loads, validates and prepares (equilibrium) the posture at `path`; warns of springs stretched beyond
 /// what a body can (a far too soft spring carrying weight under `preload: hold`).
 pub fn load_system(path: &Path) -> anyhow::Result<System> {
-    let model = Model::load(path)?;
-    let sys =
-        System::new(model).with_context(|| format!("{}: no static equilibrium", path.display()))?;
-    for (spring, d, unit) in sys.implausible_deflections() {
-        eprintln!(
-            "warning: {}: spring `{spring}` is deflected {d:.3e} {unit} at the equilibrium, beyond any body (its stiffness is far too low for the load it carries)",
-            path.display()
-        );
-    }
-    for (pose, outside) in seatdyn::analysis::monitor::limits_at_rest(&sys) {
-        eprintln!("warning: {}: {pose}, {outside}", path.display());
+    let sys = System::load(path)?;
+    for w in seatdyn::analysis::time::monitor::rest_warnings(&sys) {
+        eprintln!("warning: {}: {w}", path.display());
     }
     Ok(sys)
 }
 
 /// The files a command that simulates under `exc` reads: the posture, its URDF and the measured records.
-pub fn read_files(model: &Model, exc: &seatdyn::analysis::excitation::Excitations) -> ReadFiles {
+pub fn read_files(model: &Model, exc: &seatdyn::excitation::Excitations) -> ReadFiles {
     let mut read = ReadFiles::of_model(model);
     for f in exc.files() {
         read.add_as(f, "the measured excitation");
@@ -59,11 +51,7 @@ pub fn read_files(model: &Model, exc: &seatdyn::analysis::excitation::Excitation
 
 /// Refuses a daily exposure period (`--exposure-h`) that is not a positive number of hours up to 24.
 pub fn check_exposure_h(h: f64) -> anyhow::Result<()> {
-    anyhow::ensure!(
-        h.is_finite() && h > 0.0 && h <= 24.0,
-        "--exposure-h {h}: a daily exposure period is a positive number of hours, at most 24"
-    );
-    Ok(())
+    Ok(seatdyn::exposure::daily::check_exposure_h(h)?)
 }
 
 /// The files a command wrote, as one comma-separated list for its closing message.
@@ -111,9 +99,7 @@ pub fn refuse_report_dir(
     names: &[&str],
     read_dirs: &[&Path],
 ) -> anyhow::Result<()> {
-    let same = |a: &Path, b: &Path| {
-        matches!((std::fs::canonicalize(a), std::fs::canonicalize(b)), (Ok(x), Ok(y)) if x == y)
-    };
+    let same = |a: &Path, b: &Path| matches!((std::fs::canonicalize(a), std::fs::canonicalize(b)), (Ok(x), Ok(y)) if x == y);
     if let Some(d) = read_dirs.iter().find(|d| same(dir, d)) {
         anyhow::bail!(
             "--report {}: it is the folder {} this command reads its inputs from\n  hint: write the report into a folder of its own: inputs are never overwritten",
@@ -164,6 +150,16 @@ pub fn write_recording<E: std::error::Error + Send + Sync + 'static>(
 ) -> anyhow::Result<()> {
     record(path)?;
     eprintln!("recording written to {}", path.display());
+    Ok(())
+}
+
+/// `--record-rate HZ` must be a positive, finite number of frames per second.
+pub fn check_record_rate(rate: f64) -> anyhow::Result<()> {
+    anyhow::ensure!(
+        rate.is_finite() && rate > 0.0,
+        "--record-rate {rate}: a positive number of frames per simulated second\n  hint: the default is {}",
+        seatdyn::output::recording::DEFAULT_FRAME_RATE_HZ
+    );
     Ok(())
 }
 

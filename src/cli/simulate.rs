@@ -2,13 +2,14 @@
 
 use std::path::{Path, PathBuf};
 
-use seatdyn::analysis::excitation::Excitations;
-use seatdyn::analysis::integrator::{simulate_streaming, SimulationError, SimulationOptions};
+use seatdyn::analysis::linear::stability::check_stability;
 use seatdyn::analysis::linearise;
-use seatdyn::analysis::monitor::Monitor;
-use seatdyn::analysis::stability::check_stability;
-use seatdyn::analysis::trajectory::{Sample, Trajectory};
+use seatdyn::analysis::time::integrator::{simulate_excited, SimulationError, SimulationOptions};
+use seatdyn::analysis::time::monitor::Monitor;
+use seatdyn::analysis::time::trajectory::{Sample, Trajectory};
+use seatdyn::excitation::Excitations;
 use seatdyn::mechanics::System;
+use seatdyn::output::recording::{record_trajectory_with, FrameCap, TrajectoryOptions};
 use seatdyn::output::trajectory_csv::TrajectoryCsv;
 
 use super::choices::{ContactArg, Engine};
@@ -61,6 +62,10 @@ pub struct SimulateArgs {
     /// missing), a path with a directory part is written exactly there.
     #[arg(long)]
     pub record: Option<PathBuf>,
+    /// The recording's frame cap: at most this many frames per simulated second (the CSV keeps every
+    /// step).
+    #[arg(long, value_name = "HZ", default_value_t = seatdyn::output::recording::DEFAULT_FRAME_RATE_HZ, requires = "record")]
+    pub record_rate: f64,
 }
 
 /// Runs `seatdyn simulate`.
@@ -89,6 +94,8 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let mut kept = Trajectory {
         samples: Vec::new(),
     };
+    super::check_record_rate(args.record_rate)?;
+    let mut cap = FrameCap::new(Some(args.record_rate));
     // Joint limits left and flights above the seat, watched as the samples pass.
     let mut monitor = Monitor::new(&sys.model);
     let mut failed = None;
@@ -102,7 +109,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
                 write_error = Some(e);
                 stop
             })?;
-            if record.is_some() {
+            if record.is_some() && cap.keep(s.t) {
                 kept.samples.push(s);
             }
             Ok(())
@@ -124,7 +131,11 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     written?;
     if let Some(path) = &record {
         super::write_recording(path, |p| {
-            seatdyn::output::recording::record_trajectory(&sys, &kept, p, &sys.model.name)
+            let opts = TrajectoryOptions {
+                max_frame_rate_hz: Some(args.record_rate),
+                ..TrajectoryOptions::new(&sys.model.name)
+            };
+            record_trajectory_with(&sys, &kept, p, &opts)
         })?;
     }
     Ok(())
@@ -138,15 +149,13 @@ pub fn run_simulation(
     args: &SimulateArgs,
     sink: &mut dyn FnMut(Sample) -> Result<(), SimulationError>,
 ) -> anyhow::Result<()> {
-    let duration = args.duration.or(exc.natural_duration()).unwrap_or(10.0);
+    let duration = exc.duration_or_default(args.duration);
     anyhow::ensure!(
         args.dt > 0.0 && args.dt <= duration,
         "--dt {:e}: a time step is positive and at most the duration ({duration} s): the run would have no step\n  hint: --dt 0.001 (the default)",
         args.dt
     );
-    exc.check_nyquist(args.dt)?;
     warn_output_aliasing(exc, args.dt, args.output_every);
-    let input = |t: f64, u: &mut [f64], ud: &mut [f64], udd: &mut [f64]| exc.at(t, u, ud, udd);
     let defaults = SimulationOptions::default();
     let opts = SimulationOptions {
         duration,
@@ -159,8 +168,10 @@ pub fn run_simulation(
     };
     if args.engine == Engine::Rapier {
         refuse_integrator_options(args)?;
+        exc.check_nyquist(args.dt)?;
+        let input = |t: f64, u: &mut [f64], ud: &mut [f64], udd: &mut [f64]| exc.at(t, u, ud, udd);
         let traj =
-            seatdyn::analysis::rapier_engine::simulate_rapier(sys, &input, duration, args.dt, 8);
+            seatdyn::analysis::time::rapier::simulate_rapier(sys, &input, duration, args.dt, 8);
         // A measured record that could not be read again explains the run's failure (or voids its success).
         exc.check_read()?;
         for s in traj?.samples {
@@ -170,11 +181,9 @@ pub fn run_simulation(
     }
     let bar = super::progress_bar(duration);
     let mut progress = |t: f64| bar.set_position((t * 1000.0) as u64);
-    let run = simulate_streaming(sys, &input, &opts, &mut progress, sink);
+    let run = simulate_excited(sys, exc, &opts, &mut progress, sink);
     bar.finish_and_clear();
-    exc.check_read()?;
-    run?;
-    Ok(())
+    Ok(run?)
 }
 
 /// rapier has its own contact model and fixed substeps: options of seatdyn's integrator would be

@@ -5,12 +5,9 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use seatdyn::output::report::write_report;
-use seatdyn::validation::checks::{
-    all_passed, cross_posture_checks, dataset_checks, posture_checks, posture_response, status,
-    CheckResult,
-};
-use seatdyn::validation::datasets::{load_dir, Dataset};
-use seatdyn::validation::softening::{softening_check, SOFTENING_POSTURE};
+use seatdyn::validation::checks::{all_passed, status, CheckResult};
+use seatdyn::validation::datasets::{load_datasets, Dataset};
+use seatdyn::validation::run::{validate_postures, Stage, Validation};
 
 /// Checks the postures' linear models against the biodynamic targets (data/biodynamics/targets.yaml)
 /// and against curve datasets.
@@ -31,6 +28,9 @@ pub struct ValidateArgs {
     /// (`plots/`) into this directory (created if missing).
     #[arg(long)]
     pub report: Option<PathBuf>,
+    /// Print the table of every check after the summary.
+    #[arg(short, long)]
+    pub verbose: bool,
     /// Monte Carlo batch instead of the nominal checks (docs/batches.md).
     #[command(flatten)]
     pub batch: super::batch::BatchArgs,
@@ -60,47 +60,22 @@ pub fn run(args: &ValidateArgs) -> anyhow::Result<()> {
         refuse_report_over_inputs(dir, &paths, &datasets, &args.datasets)?;
     }
     let bar = progress_bar(paths.len());
-    let mut responses = Vec::new();
-    let mut softening_posture = None;
-    for p in &paths {
-        bar.set_message(p.display().to_string());
-        let sys = super::load_system(p)?;
-        // Every check judges the linear model's FRF, which an unstable posture does not have.
-        seatdyn::analysis::stability::check_stability(
-            &sys.model,
-            &seatdyn::analysis::linearise(&sys),
-        )
-        .map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
-        responses.push(posture_response(&sys));
-        if sys.model.name == SOFTENING_POSTURE {
-            softening_posture = Some(sys);
-        }
-        bar.inc(1);
-    }
-    // Postures are told apart by their `name`: two files with one name would share rows and plots.
-    for (i, r) in responses.iter().enumerate() {
-        if let Some(j) = responses[..i].iter().position(|q| q.name == r.name) {
-            anyhow::bail!(
-                "{} and {} are both named `{}`: give one of them another `name:` (e.g. a fitted copy)",
-                paths[j].display(),
-                paths[i].display(),
-                r.name
-            );
-        }
-    }
-    bar.set_message("magnitude softening (two nonlinear simulations)");
-    let softening = softening_check(&softening_posture.iter().collect::<Vec<_>>());
+    let run = validate_postures(&paths, &datasets, &mut |stage| match stage {
+        Stage::Posture(p) => bar.set_message(p.display().to_string()),
+        Stage::Warning(w) => bar.suspend(|| eprintln!("warning: {w}")),
+        Stage::PostureDone => bar.inc(1),
+        Stage::Softening => bar.set_message("magnitude softening (two nonlinear simulations)"),
+    });
     bar.finish_and_clear();
-    let mut results: Vec<CheckResult> = responses.iter().flat_map(posture_checks).collect();
-    results.extend(cross_posture_checks(&results));
-    results.push(softening);
-    let curves = dataset_checks(&responses, &datasets);
-    results.extend(curves.iter().map(|c| c.check.clone()));
-    print_table(&results)?;
+    let Validation {
+        results,
+        responses,
+        curves,
+    } = run?;
     if let Some(dir) = &args.report {
         write_report(dir, &results, &responses, &curves)?;
-        eprintln!("report written to {}", dir.join("index.md").display());
     }
+    print_results(&results, args.verbose, args.report.as_deref())?;
     if !all_passed(&results) {
         std::io::stdout().flush().map_err(super::stdout_error)?;
         std::process::exit(1);
@@ -127,9 +102,15 @@ fn refuse_report_over_inputs(
         read.add_as(&d.path, "a dataset");
         read.add_as(&d.path.with_extension("yaml"), "a dataset's sidecar");
     }
-    let mut names: Vec<String> = ["results.csv", "results.json", "curves.csv", "curves.json", "index.md"]
-        .map(String::from)
-        .to_vec();
+    let mut names: Vec<String> = [
+        "results.csv",
+        "results.json",
+        "curves.csv",
+        "curves.json",
+        "index.md",
+    ]
+    .map(String::from)
+    .to_vec();
     if let Ok(entries) = std::fs::read_dir(dir.join("plots")) {
         names.extend(
             entries
@@ -140,7 +121,13 @@ fn refuse_report_over_inputs(
     let names: Vec<&str> = names.iter().map(String::as_str).collect();
     let dirs: Vec<&Path> = dataset_args
         .iter()
-        .map(|d| if d.is_dir() { d.as_path() } else { d.parent().unwrap_or(Path::new(".")) })
+        .map(|d| {
+            if d.is_dir() {
+                d.as_path()
+            } else {
+                d.parent().unwrap_or(Path::new("."))
+            }
+        })
         .collect();
     super::refuse_report_dir(&read, dir, &names, &dirs)
 }
@@ -158,36 +145,6 @@ fn progress_bar(n: usize) -> indicatif::ProgressBar {
         bar.set_style(style.progress_chars("=> "));
     }
     bar
-}
-
-/// Every dataset under the `--dataset` arguments (folders or CSV files); file stems must be unique, since
-/// they name the result rows and the plots.
-fn load_datasets(args: &[PathBuf]) -> anyhow::Result<Vec<Dataset>> {
-    let mut all = Vec::new();
-    for a in args {
-        anyhow::ensure!(
-            a.exists(),
-            "--dataset {}: no such file or directory\n  hint: give a folder of `*.csv` files with their `<stem>.yaml` sidecars, or one CSV file",
-            a.display()
-        );
-        if a.is_dir() {
-            all.extend(load_dir(a)?);
-        } else {
-            all.push(Dataset::load(a)?);
-        }
-    }
-    for (i, d) in all.iter().enumerate() {
-        if let Some(e) = all[..i].iter().find(|e| e.stem() == d.stem()) {
-            anyhow::bail!(
-                "{} and {}: two datasets named `{}`\n  hint: the file stem names the result row \
-                 `curve:<stem>` and its plot; rename one of the files (and its sidecar)",
-                e.path.display(),
-                d.path.display(),
-                d.stem()
-            );
-        }
-    }
-    Ok(all)
 }
 
 fn shipped_postures(dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
@@ -239,7 +196,17 @@ fn print_table(results: &[CheckResult]) -> anyhow::Result<()> {
             r.note
         )?;
     }
-    let failed = results.iter().filter(|r| status(r) == "FAILED").count();
+    Ok(())
+}
+
+/// The terminal's account: a short summary first (how many checks, which failed and why in one line
+/// each, where the report is), then the full table with `--verbose`.
+fn print_results(
+    results: &[CheckResult],
+    verbose: bool,
+    report: Option<&Path>,
+) -> anyhow::Result<()> {
+    let failed: Vec<&CheckResult> = results.iter().filter(|r| status(r) == "FAILED").collect();
     let na = results.iter().filter(|r| !r.applicable).count();
     // Rows that report a value and cannot fail (cross-axis AM, curves without an acceptance criterion).
     let info = results
@@ -250,9 +217,37 @@ fn print_table(results: &[CheckResult]) -> anyhow::Result<()> {
         })
         .count();
     say!(
-        "\n{} checks: {} passed ({info} of them informational, which cannot fail), {failed} failed, {na} not applicable",
+        "{} checks: {} passed ({info} of them informational, which cannot fail), {} failed, {na} not applicable",
         results.len(),
-        results.len() - failed - na
+        results.len() - failed.len() - na,
+        failed.len()
     )?;
+    for r in &failed {
+        say!(
+            "  FAILED {} ({}): measured {:.4}, target {}{}",
+            r.id,
+            r.posture,
+            r.measured,
+            r.target,
+            if r.note.is_empty() {
+                String::new()
+            } else {
+                format!("; {}", r.note)
+            }
+        )?;
+    }
+    match report {
+        Some(dir) => say!(
+            "report: {} (every check with its plots)",
+            dir.join("index.html").display()
+        )?,
+        None => say!("the report with plots: --report DIR")?,
+    }
+    if verbose {
+        say!("")?;
+        print_table(results)?;
+    } else {
+        say!("every check: --verbose")?;
+    }
     Ok(())
 }

@@ -13,6 +13,9 @@ use super::seat::seat_from_rms;
 use super::third_octave::{BandLevel, ThirdOctaveAnalyser};
 use super::weighting::{UnknownWeighting, Weighting};
 
+/// The weightings' lowest sampling rates are theirs to know; re-exported where records are evaluated.
+pub use super::weighting::MIN_SAMPLING_RATE_HZ;
+
 /// A malformed `COLUMN:WEIGHTING[:K]` or `SEAT/FLOOR[:WEIGHTING]` specification.
 #[derive(Debug, Clone, thiserror::Error)]
 pub enum SpecError {
@@ -198,9 +201,6 @@ pub struct ExposureReport {
     pub third_octave: Option<Vec<Vec<BandLevel>>>,
 }
 
-/// The lowest sampling rate of the 0.5–80 Hz weightings (Hz): twice their 80 Hz upper limit (each
-/// weighting's own: [`Weighting::min_sampling_rate_hz`]).
-pub const MIN_SAMPLING_RATE_HZ: f64 = 160.0;
 /// The shortest record evaluated (s): the running r.m.s. of the MTVV integrates over 1 s.
 pub const MIN_DURATION_S: f64 = 1.0;
 /// The highest sampling rate evaluated (Hz): far above any vibration record; a higher one is a unit error.
@@ -217,6 +217,52 @@ pub fn evaluate_record(
         columns.push(&seat.floor_column);
     }
     let mut reader = RecordReader::open(path, &columns)?;
+    evaluate_reader(&mut reader, request)
+}
+
+/// Evaluates sampled arrays (the Python bindings' `exposure`): `time_s` (s) and one `(name, values)` per
+/// column, laid out as the CSV a simulation writes (every number in its shortest exact form) and read by the
+/// same [`RecordReader`], so the sampling interval, the checks (uniform, increasing time) and the metrics are
+/// those of `seatdyn exposure` on that file. Errors name the record `<arrays>`.
+pub fn evaluate_columns(
+    time_s: &[f64],
+    columns: &[(&str, &[f64])],
+    request: &ExposureRequest,
+) -> Result<ExposureReport, RecordError> {
+    use std::fmt::Write as _;
+    let name = Path::new("<arrays>");
+    if let Some((c, v)) = columns.iter().find(|(_, v)| v.len() != time_s.len()) {
+        return Err(RecordError {
+            path: name.to_path_buf(),
+            line: 0,
+            message: format!(
+                "column `{c}` has {} samples and time_s {}",
+                v.len(),
+                time_s.len()
+            ),
+            hint: "give one value per time".into(),
+        });
+    }
+    let mut text = String::from("time_s");
+    for (c, _) in columns {
+        text.push(',');
+        text.push_str(c);
+    }
+    text.push('\n');
+    for (i, t) in time_s.iter().enumerate() {
+        let _ = write!(text, "{t}");
+        for (_, v) in columns {
+            let _ = write!(text, ",{}", v[i]);
+        }
+        text.push('\n');
+    }
+    let mut wanted: Vec<&str> = request.signals.iter().map(|s| s.column.as_str()).collect();
+    if let Some(seat) = &request.seat {
+        wanted.push(&seat.seat_column);
+        wanted.push(&seat.floor_column);
+    }
+    let input = Box::new(std::io::Cursor::new(text.into_bytes()));
+    let mut reader = RecordReader::from_reader(name, input, &wanted)?;
     evaluate_reader(&mut reader, request)
 }
 

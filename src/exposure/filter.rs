@@ -167,7 +167,11 @@ mod tests {
                 100.0 * m10
             );
             if w == Weighting::Wf {
-                assert!(mt < 0.015 && pt < 2.0, "Wf at {fs} Hz: {:.3} %, {pt:.2}°", 100.0 * mt);
+                assert!(
+                    mt < 0.015 && pt < 2.0,
+                    "Wf at {fs} Hz: {:.3} %, {pt:.2}°",
+                    100.0 * mt
+                );
             }
         }
     }

@@ -47,10 +47,14 @@ impl Weighting {
     pub fn min_sampling_rate_hz(self) -> f64 {
         match self {
             Weighting::Wf => WF_MIN_RATE_HZ,
-            _ => crate::exposure::evaluate::MIN_SAMPLING_RATE_HZ,
+            _ => MIN_SAMPLING_RATE_HZ,
         }
     }
 }
+
+/// The lowest sampling rate of the 0.5–80 Hz weightings (Hz): twice their 80 Hz upper limit (each
+/// weighting's own: [`Weighting::min_sampling_rate_hz`]).
+pub const MIN_SAMPLING_RATE_HZ: f64 = 160.0;
 
 /// The lowest sampling rate of Wf (Hz): see [`Weighting::min_sampling_rate_hz`].
 pub const WF_MIN_RATE_HZ: f64 = 5.0;

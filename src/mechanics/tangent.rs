@@ -3,9 +3,10 @@
 use nalgebra::DMatrix;
 
 use super::dual::Dual;
-use super::forces::{ContactLaw, Evaluation, InputMotion};
-use super::kinematics::Coordinates;
+use super::evaluation::{Evaluation, InputMotion};
+use super::forces::ContactLaw;
 use super::system::System;
+use crate::model::kinematics::Coordinates;
 use crate::planar::Planar;
 
 /// A state of the system and its inputs (SI; inputs in `model.inputs` order).

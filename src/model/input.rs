@@ -20,7 +20,7 @@ pub const MAX_TEXT_BYTES: u64 = 4 << 20;
 
 /// An input that cannot be read to its end.
 #[derive(Debug, thiserror::Error)]
-pub enum InputError {
+pub enum ReadError {
     /// A FIFO, a device, a socket or a folder.
     #[error("{what} is not a regular file ({kind}): it could not be read to its end (save it to a file first)")]
     NotRegular {
@@ -76,15 +76,15 @@ fn kind(m: &std::fs::Metadata) -> &'static str {
 
 /// Opens `path` for reading after checking, without opening it, that it is a regular file (opening a
 /// FIFO would wait for a writer). Returns the file and its size.
-pub fn open_regular(path: &Path, what: &str) -> Result<(File, u64), InputError> {
-    let io = |source| InputError::Io {
+pub fn open_regular(path: &Path, what: &str) -> Result<(File, u64), ReadError> {
+    let io = |source| ReadError::Io {
         path: path.to_path_buf(),
         what: what.to_string(),
         source,
     };
     let m = std::fs::metadata(path).map_err(io)?;
     if !m.is_file() {
-        return Err(InputError::NotRegular {
+        return Err(ReadError::NotRegular {
             path: path.to_path_buf(),
             what: what.to_string(),
             kind: kind(&m),
@@ -94,7 +94,7 @@ pub fn open_regular(path: &Path, what: &str) -> Result<(File, u64), InputError> 
     // The path may have been replaced between the two looks: the opened file itself must be regular.
     let m = file.metadata().map_err(io)?;
     if !m.is_file() {
-        return Err(InputError::NotRegular {
+        return Err(ReadError::NotRegular {
             path: path.to_path_buf(),
             what: what.to_string(),
             kind: kind(&m),
@@ -104,9 +104,9 @@ pub fn open_regular(path: &Path, what: &str) -> Result<(File, u64), InputError> 
 }
 
 /// Reads the regular file `path` whole as text, refusing it above `cap` bytes.
-pub fn read_bounded(path: &Path, what: &str, cap: u64) -> Result<String, InputError> {
+pub fn read_bounded(path: &Path, what: &str, cap: u64) -> Result<String, ReadError> {
     let (file, size) = open_regular(path, what)?;
-    let too_large = |size| InputError::TooLarge {
+    let too_large = |size| ReadError::TooLarge {
         path: path.to_path_buf(),
         what: what.to_string(),
         size,
@@ -118,7 +118,7 @@ pub fn read_bounded(path: &Path, what: &str, cap: u64) -> Result<String, InputEr
     let mut text = String::new();
     file.take(cap + 1)
         .read_to_string(&mut text)
-        .map_err(|source| InputError::Io {
+        .map_err(|source| ReadError::Io {
             path: path.to_path_buf(),
             what: what.to_string(),
             source,
@@ -156,7 +156,7 @@ mod tests {
         let big = dir.path().join("big.csv");
         std::fs::write(&big, "x".repeat(11)).unwrap();
         let e = read_bounded(&big, "a dataset", 10).unwrap_err();
-        assert!(matches!(e, InputError::TooLarge { size: 11, .. }), "{e}");
+        assert!(matches!(e, ReadError::TooLarge { size: 11, .. }), "{e}");
         std::fs::write(&big, "ok").unwrap();
         assert_eq!(read_bounded(&big, "a dataset", 10).unwrap(), "ok");
     }

@@ -342,12 +342,20 @@ mod tests {
         assert_eq!(e.quantity, "sensors[1].vdv");
         assert!(e.value.is_nan());
         let text = e.to_string();
-        assert!(text.starts_with("road C at 20 m/s: the result `sensors[1].vdv` is NaN"), "{text}");
+        assert!(
+            text.starts_with("road C at 20 m/s: the result `sensors[1].vdv` is NaN"),
+            "{text}"
+        );
         let map: std::collections::BTreeMap<&str, [f64; 2]> =
             [("head", [1.0, f64::INFINITY])].into_iter().collect();
-        assert_eq!(ensure_finite(&map, "x", "").unwrap_err().quantity, "head[1]");
         assert_eq!(
-            ensure_finite(&f64::NEG_INFINITY, "x", "").unwrap_err().quantity,
+            ensure_finite(&map, "x", "").unwrap_err().quantity,
+            "head[1]"
+        );
+        assert_eq!(
+            ensure_finite(&f64::NEG_INFINITY, "x", "")
+                .unwrap_err()
+                .quantity,
             "value"
         );
     }

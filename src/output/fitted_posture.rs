@@ -61,7 +61,7 @@ pub enum FittedPostureError {
         /// The output.
         path: PathBuf,
         /// The growing motion.
-        source: crate::analysis::stability::Unstable,
+        source: crate::analysis::linear::stability::Unstable,
     },
     /// The written posture gives another cost.
     #[error("{}: the written posture gives cost {written:e}, the fit {fitted:e}", path.display())]
@@ -367,11 +367,14 @@ fn check_fitted_stability(model: &Model, out: &Path) -> Result<(), FittedPosture
     let Ok(sys) = crate::mechanics::System::new(model.clone()) else {
         return Ok(());
     };
-    crate::analysis::stability::check_stability(&sys.model, &crate::analysis::linearise(&sys))
-        .map_err(|source| FittedPostureError::Unstable {
-            path: out.to_path_buf(),
-            source,
-        })
+    crate::analysis::linear::stability::check_stability(
+        &sys.model,
+        &crate::analysis::linearise(&sys),
+    )
+    .map_err(|source| FittedPostureError::Unstable {
+        path: out.to_path_buf(),
+        source,
+    })
 }
 
 fn write_error(out: &Path, source: std::io::Error) -> FittedPostureError {

@@ -14,12 +14,13 @@ use serde::{Deserialize, Serialize};
 use serde_json::{json, Map, Value};
 
 use super::atomic::write_atomic;
-use super::plots::{write_svg, Figure, FreqAxis, Panel, Series, Style};
+use super::html::{csv_table, escape, link, Page};
+use super::plots::{render_svg, Figure, FreqAxis, Panel, Series, Style};
 use super::table::{csv_field, Num};
 use super::variants::{digest_of, gather, io, suffix, BatchError, ShardKind};
+use crate::batch::Shard;
 use crate::ride::sweep::RideMethod;
 use crate::ride::RideResult;
-use crate::validation::sensitivity::Shard;
 
 /// The JSON of one ride.
 pub fn ride_json(r: &RideResult) -> Value {
@@ -110,24 +111,45 @@ pub fn write_csv(w: &mut dyn Write, rows: &[String]) -> std::io::Result<()> {
     Ok(())
 }
 
+/// The cells of a sweep table row that the plot reads, found by their column names in [`CSV_HEADER`].
+struct SweepRow<'a> {
+    road: &'a str,
+    speed_m_s: f64,
+    sensor: &'a str,
+    direction: &'a str,
+    a_w_m_s2: f64,
+}
+
+impl<'a> SweepRow<'a> {
+    /// The row's cells, or None for a row that is not one of the table's (a header, a cut row).
+    fn parse(row: &'a str) -> Option<SweepRow<'a>> {
+        let cells: Vec<&str> = row.split(',').collect();
+        let cell = |name: &str| {
+            let k = CSV_HEADER.split(',').position(|h| h == name)?;
+            cells.get(k).copied()
+        };
+        Some(SweepRow {
+            road: cell("road")?,
+            speed_m_s: cell("speed_m_s")?.parse().ok()?,
+            sensor: cell("sensor")?,
+            direction: cell("direction")?,
+            a_w_m_s2: cell("a_w_m_s2")?.parse().ok()?,
+        })
+    }
+}
+
 /// a_w of `sensor`'s vertical against speed, one line per road, from table rows (as written or read).
 pub fn sweep_figure(rows: &[String], sensor: &str) -> Figure {
     let mut series: Vec<(String, Vec<f64>, Vec<f64>)> = Vec::new();
     for row in rows {
-        let cells: Vec<&str> = row.split(',').collect();
-        let (Some(road), Some(v), Some(s), Some(d), Some(a)) = (
-            cells.get(1),
-            cells.get(2).and_then(|c| c.parse::<f64>().ok()),
-            cells.get(4),
-            cells.get(5),
-            cells.get(8).and_then(|c| c.parse::<f64>().ok()),
-        ) else {
+        let Some(r) = SweepRow::parse(row) else {
             continue;
         };
-        if *s != sensor || *d != "z" {
+        let (road, v, a) = (r.road, r.speed_m_s, r.a_w_m_s2);
+        if r.sensor != sensor || r.direction != "z" {
             continue;
         }
-        match series.iter_mut().find(|x| x.0 == *road) {
+        match series.iter_mut().find(|x| x.0 == road) {
             Some(x) => {
                 x.1.push(v);
                 x.2.push(a);
@@ -204,7 +226,7 @@ pub struct RideShardPlan {
 }
 
 /// The suffix of a shard's files (`-2-of-4`; empty for a whole sweep), for the files a sweep writes.
-pub fn shard_suffix(shard: Option<crate::validation::sensitivity::Shard>) -> String {
+pub fn shard_suffix(shard: Option<crate::batch::Shard>) -> String {
     suffix(shard)
 }
 
@@ -229,8 +251,14 @@ pub fn write_sweep(
         }),
         None => {
             let svg = dir.join("ride.svg");
-            write_svg(&svg, &sweep_figure(rows, &plan.plot_sensor)).map_err(io(&svg))?;
+            let text = render_svg(&sweep_figure(rows, &plan.plot_sensor))
+                .map_err(|e| io(&svg)(std::io::Error::other(e)))?;
+            write_atomic(&svg, |w| w.write_all(text.as_bytes())).map_err(io(&svg))?;
             written.push(svg);
+            let html = dir.join("index.html");
+            let page = sweep_page(plan, rows, &text);
+            write_atomic(&html, |w| w.write_all(page.as_bytes())).map_err(io(&html))?;
+            written.push(html);
             serde_json::to_value(plan)
         }
     }
@@ -316,4 +344,50 @@ pub fn merge_sweep(dirs: &[PathBuf], out: &Path) -> Result<Vec<PathBuf>, BatchEr
     rows.sort_by_key(|r| r.0);
     let rows: Vec<String> = rows.into_iter().map(|r| r.1).collect();
     write_sweep(out, &plan, None, &rows)
+}
+
+/// The sweep's `index.html`: what was ridden, the plot inline (the SVG text of `ride.svg`) and the results
+/// table, with links to the files beside it.
+pub fn sweep_page(plan: &RidePlan, rows: &[String], svg: &str) -> String {
+    let mut page = Page::new(&format!("seatdyn ride: {}", plan.posture));
+    page.heading(1, "top", &format!("seatdyn ride: {}", plan.posture));
+    let method = serde_json::to_string(&plan.method).unwrap_or_default();
+    page.raw(&format!(
+        "<p class=\"summary\">{} cells: roads {}, speeds {} m/s; method {}; the plot shows a_w of <code>{}</code> \
+         (vertical) against speed.</p>",
+        plan.cells(),
+        escape(&plan.roads.join(", ")),
+        escape(
+            &plan
+                .speeds
+                .iter()
+                .map(|v| v.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        escape(&method),
+        escape(&plan.plot_sensor)
+    ));
+    let nav: Vec<String> = [
+        ("#plot", "plot"),
+        ("#results", "results"),
+        ("ride.csv", "ride.csv"),
+        ("ride.svg", "ride.svg"),
+        ("ride-plan.json", "ride-plan.json"),
+    ]
+    .iter()
+    .map(|(h, t)| link(h, t))
+    .collect();
+    page.raw(&format!("<nav>{}</nav>", nav.join(" ")));
+    page.heading(2, "plot", "a_w against speed");
+    page.svg(svg, "ride.svg");
+    page.heading(
+        2,
+        "results",
+        "Results: one row per cell, sensor and direction",
+    );
+    let mut csv = Vec::new();
+    let _ = write_csv(&mut csv, rows);
+    csv_table(&mut page, &String::from_utf8_lossy(&csv));
+    page.finish()
 }

@@ -7,15 +7,11 @@ use serde::{Deserialize, Serialize};
 
 use super::time::TimeOptions;
 use super::{Axle, RideError, RideResult};
-use crate::analysis::road::RoadSpec;
-use crate::analysis::trajectory::Sample;
-use crate::analysis::LinearModel;
+use crate::analysis::time::trajectory::Sample;
+use crate::analysis::{FrfError, FrfPlan, LinearModel, Method};
+use crate::batch::Shard;
 use crate::mechanics::System;
-use crate::validation::sensitivity::Shard;
-
-/// Default evaluated duration of a time-domain ride on a random road, s (issue 11; any whole period
-/// is exact for a linear vehicle, see [`super::time`]).
-pub const DEFAULT_DURATION_S: f64 = 600.0;
+use crate::ride::road::RoadSpec;
 
 /// How a ride is evaluated.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -28,7 +24,7 @@ pub enum RideMethod {
     },
     /// The nonlinear model stepped in time.
     Time {
-        /// Evaluated duration (s); None: [`DEFAULT_DURATION_S`] on a random road.
+        /// Evaluated duration (s); None: [`super::time::DEFAULT_DURATION_S`] on a random road.
         duration: Option<f64>,
         /// Seed of the road.
         seed: u64,
@@ -45,15 +41,20 @@ pub struct Vehicle<'a> {
     pub lin: LinearModel,
     /// Its axles.
     pub axles: Vec<Axle>,
+    /// Its FRF's frequency-independent parts (the eigen-decomposition), made once for every speed; the
+    /// error, if it has none, is the spectral ride's to report.
+    pub frf: Result<FrfPlan, FrfError>,
 }
 
 impl<'a> Vehicle<'a> {
     /// Linearises `sys` and finds its axles.
     pub fn new(sys: &'a System) -> Result<Vehicle<'a>, RideError> {
         let axles = super::axles(&sys.model)?;
+        let lin = crate::analysis::linearise(sys);
         Ok(Vehicle {
             sys,
-            lin: crate::analysis::linearise(sys),
+            frf: FrfPlan::new(&lin, Method::Auto),
+            lin,
             axles,
         })
     }
@@ -92,6 +93,7 @@ pub fn evaluate_observed(
             let r = super::spectral::ride(
                 &vehicle.sys.model,
                 &vehicle.lin,
+                vehicle.frf.as_ref().map_err(|e| e.clone())?,
                 &vehicle.axles,
                 psd,
                 speed,
@@ -133,79 +135,6 @@ pub fn evaluate_observed(
         lift_off,
         road_loads,
     })
-}
-
-/// The slowest speed a ride takes, m/s: slower, the road's band falls below the weightings' and a random
-/// road's longest wavelength takes longer than any ride to pass.
-pub const MIN_SPEED: f64 = 0.1;
-/// The fastest, m/s (the speed of sound): faster is a unit error (km/h for m/s is still below it).
-pub const MAX_SPEED: f64 = 340.0;
-/// The most speeds of one sweep.
-pub const MAX_SPEEDS: usize = 100_000;
-
-/// Refuses a speed outside [`MIN_SPEED`]–[`MAX_SPEED`] m/s.
-pub fn check_speed(v: f64) -> Result<(), String> {
-    if (MIN_SPEED..=MAX_SPEED).contains(&v) {
-        Ok(())
-    } else {
-        let v = if (1e-4..1e7).contains(&v.abs()) {
-            format!("{v}")
-        } else {
-            format!("{v:e}")
-        };
-        Err(format!(
-            "speed {v} m/s: a ride is from {MIN_SPEED} to {MAX_SPEED} m/s\n  hint: speeds are in m/s (72 km/h is 20 m/s)"
-        ))
-    }
-}
-
-/// Speeds from `V` or `FROM:TO:STEP` (m/s, TO included when the steps reach it) or a comma list, each
-/// within [`check_speed`]'s range; the count is checked before any list is made.
-pub fn parse_speeds(text: &str) -> Result<Vec<f64>, String> {
-    let bad =
-        || format!("--speed `{text}`: write V, V1,V2,… or FROM:TO:STEP in m/s, e.g. 20 or 10:40:5");
-    let num = |s: &str| {
-        s.trim()
-            .parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite() && *v > 0.0)
-    };
-    let too_many = |n: f64| {
-        let n = if n < 1e12 { format!("{n:.0}") } else { format!("{n:.1e}") };
-        format!("--speed `{text}`: {n} speeds; at most {MAX_SPEEDS}\n  hint: a coarser step, or split the sweep with --shard")
-    };
-    let parts: Vec<&str> = text.split(':').collect();
-    let speeds: Vec<f64> = match parts.as_slice() {
-        [from, to, step] => {
-            let (a, b, h) = (
-                num(from).ok_or_else(bad)?,
-                num(to).ok_or_else(bad)?,
-                num(step).ok_or_else(bad)?,
-            );
-            if b < a {
-                return Err(bad());
-            }
-            let n = ((b - a) / h + 1e-9).floor();
-            if !(n < MAX_SPEEDS as f64) {
-                return Err(too_many(n + 1.0));
-            }
-            (0..=n as usize).map(|i| a + h * i as f64).collect()
-        }
-        [list] => {
-            let n = list.split(',').count();
-            if n > MAX_SPEEDS {
-                return Err(too_many(n as f64));
-            }
-            list.split(',')
-                .map(|s| num(s).ok_or_else(bad))
-                .collect::<Result<_, _>>()?
-        }
-        _ => return Err(bad()),
-    };
-    if let Some(e) = speeds.iter().find_map(|&v| check_speed(v).err()) {
-        return Err(format!("--speed `{text}`: {e}"));
-    }
-    Ok(speeds)
 }
 
 /// The cells of a sweep, road-major: (road index, speed index).

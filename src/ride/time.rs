@@ -1,7 +1,7 @@
 //! The time-domain ride: the nonlinear model stepped under the road at every axle, each sensor's
 //! acceleration weighted by the ISO 2631-1 digital filters and evaluated in one pass.
 //!
-//! A random road is the periodic sum of harmonics of [`crate::analysis::road::random`], built with the
+//! A random road is the periodic sum of harmonics of [`crate::ride::road::random`], built with the
 //! period L = v·T, so the evaluated window of T seconds is exactly one period: for a linear vehicle its
 //! mean square equals the spectral sum with no statistical error. The road fades in over
 //! [`FADE_IN_S`] (a vehicle at rest at equilibrium cannot meet a road already moving) and the run
@@ -11,12 +11,16 @@
 use std::f64::consts::PI;
 
 use super::{Axle, RideError, RoadLoad, SensorResult};
-use crate::analysis::integrator::{simulate_streaming, SimulationOptions};
-use crate::analysis::road::{RandomRoad, Road, RoadSpec};
-use crate::analysis::trajectory::Sample;
+use crate::analysis::time::integrator::{simulate_streaming, SimulationOptions};
+use crate::analysis::time::trajectory::Sample;
 use crate::analysis::LinearModel;
 use crate::exposure::{MetricsAccumulator, WeightingFilter};
 use crate::mechanics::System;
+use crate::ride::road::{RandomRoad, Road, RoadSpec};
+
+/// Default evaluated duration of a time-domain ride on a random road, s (issue 11; any whole period
+/// is exact for a linear vehicle, see this module).
+pub const DEFAULT_DURATION_S: f64 = 600.0;
 
 /// Seconds over which a random road fades in (half cosine).
 pub const FADE_IN_S: f64 = 5.0;
@@ -50,7 +54,7 @@ impl Default for TimeOptions {
 
 /// The settling time (s) of the linear model: ten time constants of its slowest decaying mode.
 pub fn settle_time(lin: &LinearModel) -> f64 {
-    let slowest = crate::analysis::modes(lin)
+    let slowest = crate::analysis::linear::modes::modes(lin)
         .map(|m| {
             m.iter()
                 .map(|m| -m.eigenvalue.re)
@@ -80,7 +84,7 @@ pub const ROAD_MAX_NODES: f64 = (1u64 << 20) as f64;
 /// a whole number of periods: a linear vehicle's mean square is still exactly the spectral sum, over the
 /// period's harmonics (Δn = periods/length instead of 1/length, far finer than the band's low end).
 pub fn road_periods(length: f64, hi: f64) -> f64 {
-    let nodes = length * hi * crate::analysis::excitation::random::NODES_PER_PERIOD;
+    let nodes = length * hi * crate::excitation::random::NODES_PER_PERIOD;
     (nodes / ROAD_MAX_NODES).ceil().max(1.0)
 }
 
@@ -115,7 +119,7 @@ impl Drive {
         }
         match spec {
             RoadSpec::Iso8608(psd) => {
-                let duration = opts.duration.unwrap_or(super::sweep::DEFAULT_DURATION_S);
+                let duration = opts.duration.unwrap_or(DEFAULT_DURATION_S);
                 // A period shorter than the longest wavelength would drop the band's low end.
                 let longest = 1.0 / psd.band.0;
                 let periods = road_periods(speed * duration, psd.band.1);
@@ -195,23 +199,9 @@ pub fn ride(
     opts: &TimeOptions,
     observe: &mut dyn FnMut(&Sample),
 ) -> Result<TimeRide, RideError> {
-    super::sweep::check_speed(speed).map_err(RideError::Options)?;
+    check_options(spec, speed, opts.dt)?;
     let fs = 1.0 / opts.dt;
-    if !(crate::exposure::evaluate::MIN_SAMPLING_RATE_HZ..=1e5).contains(&fs) {
-        return Err(RideError::Options(format!(
-            "--dt {}: the ISO 2631-1 weightings need 1/dt from 160 Hz to 100 kHz",
-            opts.dt
-        )));
-    }
-    let max_lag = axles.iter().map(|a| a.lag_m).fold(0.0, f64::max);
-    check_sampling(spec, speed, opts.dt)?;
-    let drive = Drive::new(spec, speed, opts, max_lag, settle_time(lin))?;
-    if drive.window < opts.dt {
-        return Err(RideError::Options(format!(
-            "--duration {}: shorter than one time step ({} s): nothing would be evaluated\n  hint: ride at least a few seconds (ISO 2631-1's running r.m.s. alone takes 1 s)",
-            drive.window, opts.dt
-        )));
-    }
+    let drive = drive(spec, speed, opts, axles, lin)?;
     let n_inputs = sys.model.inputs.len();
     let input = |t: f64, u: &mut [f64], ud: &mut [f64], udd: &mut [f64]| {
         for a in axles {
@@ -312,13 +302,40 @@ pub fn ride(
         duration_s: count as f64 * opts.dt,
         lift_off,
         road_loads,
-        road_periods: (drive.periods > 1.0).then(|| {
-            (
-                drive.periods as usize,
-                drive.window * speed / drive.periods,
-            )
-        }),
+        road_periods: (drive.periods > 1.0)
+            .then(|| (drive.periods as usize, drive.window * speed / drive.periods)),
     })
+}
+
+/// Refuses a speed outside the ride's range, a time step the weightings cannot be evaluated at, and a
+/// road the step cannot resolve ([`check_sampling`]).
+fn check_options(spec: &RoadSpec, speed: f64, dt: f64) -> Result<(), RideError> {
+    super::speed::check_speed(speed).map_err(|e| RideError::Options(e.0))?;
+    if !(crate::exposure::evaluate::MIN_SAMPLING_RATE_HZ..=1e5).contains(&(1.0 / dt)) {
+        return Err(RideError::Options(format!(
+            "--dt {dt}: the ISO 2631-1 weightings need 1/dt from 160 Hz to 100 kHz"
+        )));
+    }
+    check_sampling(spec, speed, dt)
+}
+
+/// The road and its timing for these axles, refused when the evaluated window is shorter than a step.
+fn drive(
+    spec: &RoadSpec,
+    speed: f64,
+    opts: &TimeOptions,
+    axles: &[Axle],
+    lin: &LinearModel,
+) -> Result<Drive, RideError> {
+    let max_lag = axles.iter().map(|a| a.lag_m).fold(0.0, f64::max);
+    let drive = Drive::new(spec, speed, opts, max_lag, settle_time(lin))?;
+    if drive.window < opts.dt {
+        return Err(RideError::Options(format!(
+            "--duration {}: shorter than one time step ({} s): nothing would be evaluated\n  hint: ride at least a few seconds (ISO 2631-1's running r.m.s. alone takes 1 s)",
+            drive.window, opts.dt
+        )));
+    }
+    Ok(drive)
 }
 
 /// Refuses a road the time step cannot resolve: a random road whose band reaches above the Nyquist
@@ -337,7 +354,11 @@ fn check_sampling(spec: &RoadSpec, speed: f64, dt: f64) -> Result<(), RideError>
         ),
         RoadSpec::Profile(p) => match p.feature_length() {
             Some(l) => (
-                format!("the {} of {l} m passes under a wheel in {} s at {speed} m/s", spec.label(), l / speed),
+                format!(
+                    "the {} of {l} m passes under a wheel in {} s at {speed} m/s",
+                    spec.label(),
+                    l / speed
+                ),
                 speed / l,
             ),
             None => return Ok(()),

@@ -250,8 +250,14 @@ fn issue_19_fixtures(dir: &Path) {
     for f in [QUARTER, "models/vehicles/quarter-car.urdf"] {
         write(dir, f, &read(f));
     }
-    let road: String = (0..200).map(|i| format!("{},{}\n", i as f64 * 0.5, 0.002 * (i % 5) as f64)).collect();
-    write(dir, "D/ride.csv", &format!("distance_m,elevation_m\n0,0\n{road}").replace("0,0\n0,0\n", "0,0\n"));
+    let road: String = (0..200)
+        .map(|i| format!("{},{}\n", i as f64 * 0.5, 0.002 * (i % 5) as f64))
+        .collect();
+    write(
+        dir,
+        "D/ride.csv",
+        &format!("distance_m,elevation_m\n0,0\n{road}").replace("0,0\n0,0\n", "0,0\n"),
+    );
     let _ = Command::new("mkfifo").arg(dir.join("fifo")).status();
     let curve = "data/biodynamics/curves/wang-rakheja-boileau-2004-nvf-am";
     let (csv, yaml) = (read(format!("{curve}.csv")), read(format!("{curve}.yaml")));
@@ -263,8 +269,14 @@ fn issue_19_fixtures(dir: &Path) {
     std::os::unix::fs::symlink("/dev/zero", dir.join("zero/curve.csv")).unwrap();
     for (name, value) in [("nan", ".nan"), ("neg", "-1")] {
         write(dir, &format!("{name}/curve.csv"), &csv);
-        let edited = yaml.replace("max_relative_rms_error: 0.10", &format!("max_relative_rms_error: {value}"));
-        assert_ne!(edited, yaml, "the sidecar's criterion is where this test expects it");
+        let edited = yaml.replace(
+            "max_relative_rms_error: 0.10",
+            &format!("max_relative_rms_error: {value}"),
+        );
+        assert_ne!(
+            edited, yaml,
+            "the sidecar's criterion is where this test expects it"
+        );
         write(dir, &format!("{name}/curve.yaml"), &edited);
     }
     let rows = |n: usize, rate: f64, f: f64| -> String {
@@ -275,8 +287,16 @@ fn issue_19_fixtures(dir: &Path) {
             })
             .collect()
     };
-    write(dir, "r400.csv", &format!("time_s,a\n{}", rows(2000, 400.0, 150.0)));
-    write(dir, "ship.csv", &format!("time_s,a\n{}", rows(2000, 20.0, 0.2)));
+    write(
+        dir,
+        "r400.csv",
+        &format!("time_s,a\n{}", rows(2000, 400.0, 150.0)),
+    );
+    write(
+        dir,
+        "ship.csv",
+        &format!("time_s,a\n{}", rows(2000, 20.0, 0.2)),
+    );
     write(dir, "two.csv", "time_s,a\n0,1\n0.001,1\n");
 }
 
@@ -304,8 +324,10 @@ fn inputs(dir: &Path) -> Vec<(std::path::PathBuf, Option<Vec<u8>>)> {
 fn unchanged(before: &[(std::path::PathBuf, Option<Vec<u8>>)]) -> bool {
     use std::os::unix::fs::FileTypeExt;
     before.iter().all(|(path, bytes)| match bytes {
-        Some(b) => std::fs::symlink_metadata(path).is_ok_and(|m| m.is_file())
-            && std::fs::read(path).is_ok_and(|now| &now == b),
+        Some(b) => {
+            std::fs::symlink_metadata(path).is_ok_and(|m| m.is_file())
+                && std::fs::read(path).is_ok_and(|now| &now == b)
+        }
         None => std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_fifo()),
     })
 }
@@ -469,7 +491,7 @@ fn golden_record(n: usize) -> String {
 
 #[test]
 fn a_streamed_file_excitation_equals_the_former_global_spline() {
-    use seatdyn::analysis::excitation::Signal;
+    use seatdyn::excitation::Signal;
     let dir = tempfile::tempdir().unwrap();
     let golden = read("tests/data/file-excitation-global-spline.csv");
     for (name, n) in [("long", 20000), ("short", 10)] {
@@ -512,12 +534,17 @@ fn a_ride_longer_than_one_road_table_is_evaluated_whole() {
     let dir = scratch();
     let road = "iso8608:gd=256e-6,hi=20";
     let args = ["ride", QUARTER, "--road", road, "--speed", "5"];
-    let time = [&args[..], &["--duration", "1100", "--dt", "0.004", "--json", "t.json"]].concat();
+    let time = [
+        &args[..],
+        &["--duration", "1100", "--dt", "0.004", "--json", "t.json"],
+    ]
+    .concat();
     let out = seatdyn(dir.path(), &time).output().unwrap();
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success(), "{out:?}");
     assert!(
-        text.contains("1100.0 s evaluated") && text.contains("the road is 2 periods of one random road of 2.8 km"),
+        text.contains("1100.0 s evaluated")
+            && text.contains("the road is 2 periods of one random road of 2.8 km"),
         "{text}"
     );
     let spectral = [&args[..], &["--spectral", "--json", "s.json"]].concat();
@@ -527,6 +554,10 @@ fn a_ride_longer_than_one_road_table_is_evaluated_whole() {
         v["sensors"]["body"]["z"]["a_w"].as_f64().unwrap()
     };
     let (t, s) = (a_w("t.json"), a_w("s.json"));
-    assert_eq!(serde_json::from_str::<serde_json::Value>(&read(dir.path().join("t.json"))).unwrap()["duration_s"], 1100.0);
+    assert_eq!(
+        serde_json::from_str::<serde_json::Value>(&read(dir.path().join("t.json"))).unwrap()
+            ["duration_s"],
+        1100.0
+    );
     assert!((t / s - 1.0).abs() < 0.02, "time {t} vs spectral {s}");
 }

@@ -194,7 +194,10 @@ fn published_seat_to_head_transmissibility_and_apparent_masses_match_the_referen
             let st = &r["postures"][name][case]["frf_seat_z"];
             let sys = system(name, case);
             let lin = linearise(&sys);
-            let input = sys.model.find_input("seat:z").unwrap();
+            let input = sys
+                .model
+                .find_input(&seatdyn::model::InputId::SEAT_Z)
+                .unwrap();
             let mut quantities = vec!["T_head_z".to_string(), "T_head_x".to_string()];
             for s in r["postures"][name]["support_names"].as_array().unwrap() {
                 quantities.push(format!("AM_{}_z", s.as_str().unwrap()));
@@ -204,7 +207,7 @@ fn published_seat_to_head_transmissibility_and_apparent_masses_match_the_referen
                 let frf = frequency_response(&sys.model, &lin, &freqs, &[input], method).unwrap();
                 for q in &quantities {
                     let got = frf
-                        .find("seat:z", q)
+                        .find_named("seat:z", q)
                         .unwrap_or_else(|| panic!("{name}: no {q}"));
                     let (re, im) = (floats(&st[q]["re"]), floats(&st[q]["im"]));
                     let scale = re
@@ -222,5 +225,85 @@ fn published_seat_to_head_transmissibility_and_apparent_masses_match_the_referen
                 }
             }
         }
+    }
+}
+
+#[test]
+fn undamped_modes_match_the_reference_and_are_mass_normalised() {
+    use seatdyn::analysis::linear::modes::undamped_modes;
+    let r = reference();
+    for (name, nb, _) in POSTURES {
+        for case in CASES {
+            let st = &r["postures"][name][case];
+            let sys = system(name, case);
+            let lin = linearise(&sys);
+            let got = undamped_modes(&lin).expect("undamped modes");
+            let want = floats(&st["undamped_frequencies_hz"]);
+            assert_eq!(got.len(), want.len(), "{name} {case}");
+            for (g, w) in got.iter().zip(&want) {
+                let scale = want.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+                assert!(
+                    (g.frequency_hz - w).abs() <= TOL * w.abs().max(1e-3 * scale),
+                    "{name} {case}: {} Hz, sympy {w} Hz",
+                    g.frequency_hz
+                );
+                // φᵀ M φ = 1 over the body coordinates (the first nb).
+                let m = lin.m.view((0, 0), (nb, nb));
+                let phi = g.shape.rows(0, nb);
+                let norm = (phi.transpose() * m * phi)[(0, 0)];
+                assert!((norm - 1.0).abs() < 1e-9, "{name} {case}: φᵀMφ = {norm}");
+            }
+        }
+    }
+}
+
+#[test]
+fn modes_undamped_gives_the_frequencies_of_the_published_readme() {
+    // models/published/README.md, "Modes of the shipped postures": the undamped column of the no-backrest
+    // posture as printed there (two decimals).
+    let readme = read("models/published/README.md");
+    let row = readme
+        .lines()
+        .filter(|l| l.starts_with("| `liang-chiang-2008-no-backrest` |"))
+        // The modes table's row: its second column is the list of frequencies.
+        .find(|l| {
+            l.split('|')
+                .nth(2)
+                .is_some_and(|c| c.trim().starts_with(|ch: char| ch.is_ascii_digit()))
+        })
+        .expect("the README's row");
+    let want: Vec<f64> = row
+        .split('|')
+        .nth(2)
+        .unwrap()
+        .split(',')
+        .map(|x| x.trim().parse().unwrap())
+        .collect();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_seatdyn"))
+        .args([
+            "modes",
+            "--undamped",
+            "postures/published/liang-chiang-2008-no-backrest.yaml",
+        ])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("mode,frequency_hz,omega_squared_per_s2"));
+    let got: Vec<f64> = lines
+        .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(got.len(), want.len(), "{text}");
+    for (g, w) in got.iter().zip(&want) {
+        assert!(
+            (g - w).abs() <= 0.005 + 1e-9,
+            "{g} Hz against the README's {w} Hz"
+        );
     }
 }
