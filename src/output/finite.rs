@@ -469,13 +469,13 @@ mod table_tests {
         let mut out = Vec::new();
         let mut w = FiniteCells::new(&mut out);
         write!(w, "f_hz,am\n1,2.5\n").unwrap();
-        let e = write!(w, "2,NaN\n").unwrap_err().to_string();
+        let e = writeln!(w, "2,NaN").unwrap_err().to_string();
         assert!(e.starts_with("line 3, `am`: the result is NaN"), "{e}");
         let mut out = Vec::new();
         let mut w = FiniteCells::new(&mut out);
         // Text that holds the letters is no number; `-inf` split over two writes still is.
         write!(w, "name,x\n\"NaN\",information\n\"a,NaN\",1\ninfinite,-i").unwrap();
-        assert!(write!(w, "nf\n").is_err());
+        assert!(writeln!(w, "nf").is_err());
         assert_eq!(not_finite_word("a_w = inf m/s²"), Some("inf"));
         assert_eq!(not_finite_word("informational 0.5"), None);
     }

@@ -65,7 +65,7 @@ pub fn parse_speeds(text: &str) -> Result<Vec<f64>, SpeedError> {
                 return Err(bad());
             }
             let n = ((b - a) / h + 1e-9).floor();
-            if !(n < MAX_SPEEDS as f64) {
+            if n >= MAX_SPEEDS as f64 {
                 return Err(too_many(n + 1.0));
             }
             (0..=n as usize).map(|i| a + h * i as f64).collect()

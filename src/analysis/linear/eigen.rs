@@ -237,13 +237,13 @@ pub fn decompose(lin: &LinearModel) -> Option<StateEigen> {
     })
 }
 
+/// U, Tc and the conjugate pairs' positions of a complex Schur form.
+type ComplexSchur = (DMatrix<C64>, DMatrix<C64>, Vec<(usize, usize)>);
+
 /// The complex Schur form U Tc Uᴴ of a real Schur form Q T Qᵀ: each 2 × 2 block (a complex pair) is
 /// made triangular by a Givens rotation, the eigenvalue with Im λ > 0 first. Also returns each pair's
 /// positions (Im λ > 0, its conjugate). None if a block has real eigenvalues (nalgebra splits those).
-fn complex_schur(
-    q: &DMatrix<f64>,
-    t: &DMatrix<f64>,
-) -> Option<(DMatrix<C64>, DMatrix<C64>, Vec<(usize, usize)>)> {
+fn complex_schur(q: &DMatrix<f64>, t: &DMatrix<f64>) -> Option<ComplexSchur> {
     let n = t.nrows();
     let mut u = q.map(|x| C64::new(x, 0.0));
     let mut tc = t.map(|x| C64::new(x, 0.0));

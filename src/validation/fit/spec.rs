@@ -219,7 +219,7 @@ impl FitSpec {
         }
         if raw.starts == 0 || raw.starts > super::MAX_STARTS {
             return Err(at("starts".into()).error(
-                &format!(
+                format!(
                     "`starts` must be 1 to {} (each start is a whole search)",
                     super::MAX_STARTS
                 ),
