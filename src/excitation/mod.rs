@@ -1,3 +1,7 @@
+//! The prescribed motion of the inputs: sine, sweep, random, pulse, a measured record (`kind.rs` lists the
+//! kinds, `spec.rs` reads their keys), with their ramps and closed forms. It knows the model's inputs,
+//! nothing of how the body answers.
+//!
 //! Excitation signals: the prescribed motion of each model input (seat frame; m or rad), from
 //! `--excitation CHANNEL:DIR=KIND(key=value,...)` specs.
 //!

@@ -1,3 +1,11 @@
+//! Formats and their validated form. The posture YAML (`posture.rs`, including the actuators' syntax) and the
+//! URDF (`urdf.rs`) are read, every cross-reference and number is checked with the file and line of its error
+//! (`build/`, `assembly.rs`, `actuators.rs`), and the result is an immutable `Model` (`definition.rs`, its
+//! parts in `parts.rs`, its actuators in `actuator.rs`). The model's own geometry lives here too: forward
+//! kinematics of the tree at a posture (`kinematics.rs`), which placing an assembly's parts needs. Typed
+//! identifiers (`ids.rs`: `InputId` such as `seat:z`, `QuantityId` such as `T_head_z`) are parsed once at the
+//! edge. A model changes only through `parameters::set`.
+//!
 //! Formats: URDF + posture YAML → a validated, immutable [`Model`].
 //!
 //! A `Model` is what the files say, checked: the merged rigid bodies of the tree, the generalised

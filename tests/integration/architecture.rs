@@ -29,10 +29,9 @@ const MAX_FUNCTION_LINES: usize = 100;
 /// Functions still over the limit, each capped at its length today so it can only shrink (issue 18: to be
 /// split; remove a row when its function is). (file, function, lines.)
 const NOT_YET_SPLIT: &[(&str, &str, usize)] = &[
-    ("src/cli/ride.rs", "run", 130),
+    ("src/cli/ride.rs", "run", 115),
     ("src/output/variants.rs", "gather", 103),
-    ("src/ride/time.rs", "ride", 125),
-    ("src/validation/datasets.rs", "parse_sidecar", 120),
+    ("src/ride/time.rs", "ride", 116),
 ];
 
 struct Source {
