@@ -145,15 +145,23 @@ fn print_summary(
             .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
             .map(|(p, r)| format!("{p} (r = {r:+.2})"))
             .unwrap_or_default();
+        // No finite measured value (every variant unstable or without an equilibrium): no percentiles.
+        let stat = |v: f64| {
+            if v.is_finite() {
+                format!("{v:>10.4}")
+            } else {
+                format!("{:>10}", "n/a")
+            }
+        };
         say!(
-            "{:<26} {:<26} {:>6} {:>6.1}% {:>10.4} {:>10.4} {:>10.4}  {top}",
+            "{:<26} {:<26} {:>6} {:>6.1}% {} {} {}  {top}",
             s.id,
             s.posture,
             s.n,
             100.0 * s.pass_rate,
-            s.p05,
-            s.p50,
-            s.p95
+            stat(s.p05),
+            stat(s.p50),
+            stat(s.p95)
         )?;
     }
     Ok(())

@@ -155,6 +155,8 @@ pub fn run_simulation(
         "--dt {:e}: a time step is positive and at most the duration ({duration} s): the run would have no step\n  hint: --dt 0.001 (the default)",
         args.dt
     );
+    // Refused before the output warning: an aliased run is an error, not a warning about its rows.
+    exc.check_nyquist(args.dt)?;
     warn_output_aliasing(exc, args.dt, args.output_every);
     let defaults = SimulationOptions::default();
     let opts = SimulationOptions {
@@ -168,7 +170,6 @@ pub fn run_simulation(
     };
     if args.engine == Engine::Rapier {
         refuse_integrator_options(args)?;
-        exc.check_nyquist(args.dt)?;
         let input = |t: f64, u: &mut [f64], ud: &mut [f64], udd: &mut [f64]| exc.at(t, u, ud, udd);
         let traj =
             seatdyn::analysis::time::rapier::simulate_rapier(sys, &input, duration, args.dt, 8);

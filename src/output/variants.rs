@@ -154,6 +154,16 @@ pub fn write(
 type Put<'a> = dyn FnMut(String, &dyn Fn(&mut dyn Write) -> std::io::Result<()>) -> Result<(), BatchError>
     + 'a;
 
+/// A statistic's cell: empty where it is undefined (no finite measured value, or one value for a standard
+/// deviation), so no `NaN` leaves the tool as if it were a number.
+fn statistic(v: f64) -> String {
+    if v.is_finite() {
+        v.to_string()
+    } else {
+        String::new()
+    }
+}
+
 fn write_summaries(
     put: &mut Put<'_>,
     checks: &[CheckRow],
@@ -166,7 +176,15 @@ fn write_summaries(
             writeln!(
                 w,
                 "{},{},{},{},{},{},{},{},{}",
-                s.id, s.posture, s.n, s.pass_rate, s.mean, s.std, s.p05, s.p50, s.p95
+                s.id,
+                s.posture,
+                s.n,
+                s.pass_rate,
+                statistic(s.mean),
+                statistic(s.std),
+                statistic(s.p05),
+                statistic(s.p50),
+                statistic(s.p95)
             )?;
         }
         Ok(())
@@ -175,7 +193,7 @@ fn write_summaries(
         writeln!(w, "check,posture,parameter,correlation")?;
         for s in &summaries {
             for (p, r) in &s.correlations {
-                writeln!(w, "{},{},{},{}", s.id, s.posture, p, r)?;
+                writeln!(w, "{},{},{},{}", s.id, s.posture, p, statistic(*r))?;
             }
         }
         Ok(())
