@@ -431,17 +431,13 @@ fn parse_pulse(args: &Args) -> Result<Kind, ExcitationError> {
 }
 
 /// The error of a record read from `path` for `spec`.
-fn record_error(
-    spec: &str,
-    path: &Path,
-    (line, message, hint): record::RecordError,
-) -> ExcitationError {
+fn record_error(spec: &str, path: &Path, e: record::RecordError) -> ExcitationError {
     ExcitationError::Record {
         spec: spec.to_string(),
         path: path.to_path_buf(),
-        line,
-        message,
-        hint,
+        line: e.line.map(|l| l as usize),
+        message: e.message,
+        hint: e.hint,
     }
 }
 

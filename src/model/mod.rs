@@ -15,6 +15,7 @@
 pub mod actuator;
 mod actuators;
 pub mod assembly;
+pub mod csv_rows;
 pub mod definition;
 pub mod error;
 pub mod ids;
@@ -38,7 +39,8 @@ pub use input_file::{read_input, MAX_INPUT_BYTES};
 pub use limits::OutsideLimit;
 pub use parts::{
     Attachment, Body, BodyPoint, Channel, Coupling, CouplingEnd, Direction, Dof, DofKind,
-    ForceTable, Input, JointSpring, Preload, RootCoordinate, Sensor, Series, Spring, Support,
+    ForceTable, Friction, Input, JointSpring, Preload, RootCoordinate, Sensor, Series, Spring,
+    Support,
 };
 pub use urdf::{Geometry, JointLimit, Visual};
 

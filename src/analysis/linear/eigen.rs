@@ -237,7 +237,7 @@ pub fn decompose(lin: &LinearModel) -> Option<StateEigen> {
     })
 }
 
-/// U, Tc and the conjugate pairs' positions of a complex Schur form.
+/// (U, Tc, the conjugate pairs' positions): a complex Schur form and where its pairs sit.
 type ComplexSchur = (DMatrix<C64>, DMatrix<C64>, Vec<(usize, usize)>);
 
 /// The complex Schur form U Tc Uᴴ of a real Schur form Q T Qᵀ: each 2 × 2 block (a complex pair) is
