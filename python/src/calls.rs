@@ -9,7 +9,8 @@ use seatdyn::exposure::daily::check_exposure_h;
 use seatdyn::exposure::evaluate::{evaluate_columns, ExposureRequest, SignalSpec};
 use seatdyn::ride::road::RoadSpec;
 use seatdyn::ride::spectral::DEFAULT_POINTS;
-use seatdyn::ride::sweep::{evaluate, parse_speeds, RideMethod, Vehicle};
+use seatdyn::ride::speed::parse_speeds;
+use seatdyn::ride::sweep::{evaluate, RideMethod, Vehicle};
 use seatdyn::validation::datasets::load_datasets;
 use seatdyn::validation::run::{validate_postures, Stage};
 

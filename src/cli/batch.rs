@@ -88,7 +88,18 @@ pub fn run(paths: &[PathBuf], args: &BatchArgs, report: Option<&Path>) -> anyhow
     let results = pool.install(|| sensitivity::run(&models, &plan, shard, &check, &tick))?;
     bar.finish_and_clear();
     let (checks, params) = sensitivity::rows(&results);
-    let failed_equilibrium = results.iter().filter(|r| r.error.is_some()).count();
+    let unstable = |r: &&sensitivity::VariantResult| {
+        r.error
+            .as_deref()
+            .is_some_and(|e| e.contains("statically unstable"))
+    };
+    let n_unstable = results.iter().filter(unstable).count();
+    if n_unstable > 0 {
+        eprintln!(
+            "warning: {n_unstable} of {count} variants are statically unstable (a motion grows away from the equilibrium): they have no FRF to judge and are left out of the statistics"
+        );
+    }
+    let failed_equilibrium = results.iter().filter(|r| r.error.is_some()).count() - n_unstable;
     let written = variants::write(report, &plan, args.shard, &checks, &params)?;
     eprintln!(
         "{count} variants x {} postures in {:.2} s ({failed_equilibrium} without equilibrium); wrote {}",
@@ -134,15 +145,23 @@ fn print_summary(
             .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
             .map(|(p, r)| format!("{p} (r = {r:+.2})"))
             .unwrap_or_default();
+        // No finite measured value (every variant unstable or without an equilibrium): no percentiles.
+        let stat = |v: f64| {
+            if v.is_finite() {
+                format!("{v:>10.4}")
+            } else {
+                format!("{:>10}", "n/a")
+            }
+        };
         say!(
-            "{:<26} {:<26} {:>6} {:>6.1}% {:>10.4} {:>10.4} {:>10.4}  {top}",
+            "{:<26} {:<26} {:>6} {:>6.1}% {} {} {}  {top}",
             s.id,
             s.posture,
             s.n,
             100.0 * s.pass_rate,
-            s.p05,
-            s.p50,
-            s.p95
+            stat(s.p05),
+            stat(s.p50),
+            stat(s.p95)
         )?;
     }
     Ok(())
@@ -165,6 +184,7 @@ pub struct MergeArgs {
 
 /// Runs `seatdyn merge`.
 pub fn merge(args: &MergeArgs) -> anyhow::Result<()> {
+    seatdyn::output::ride::refuse_mixed_shards(&args.dirs)?;
     let written = if seatdyn::output::ride::holds_ride_shards(&args.dirs) {
         seatdyn::output::ride::merge_sweep(&args.dirs, &args.output)?
     } else {

@@ -12,7 +12,8 @@ use seatdyn::output::recording::{record_trajectory_with, FrameCap, RoadLine, Tra
 use seatdyn::output::ride::{self as files, RidePlan};
 use seatdyn::ride::road::RoadSpec;
 use seatdyn::ride::spectral::DEFAULT_POINTS;
-use seatdyn::ride::sweep::{evaluate_observed, parse_speeds, sweep, RideMethod, Vehicle};
+use seatdyn::ride::speed::parse_speeds;
+use seatdyn::ride::sweep::{evaluate_observed, sweep, RideMethod, Vehicle};
 use seatdyn::ride::RideResult;
 
 /// Arguments of `seatdyn ride`.
@@ -105,6 +106,7 @@ pub fn run(args: &RideArgs) -> anyhow::Result<()> {
             .flatten()
             .map(|p| p.as_path()),
     )?;
+    refuse_report_and_warn_steps(args, &read, &roads)?;
     let speeds = parse_speeds(&args.speed)?;
     if record.is_some() && roads.len() * speeds.len() != 1 {
         anyhow::bail!(
@@ -112,36 +114,10 @@ pub fn run(args: &RideArgs) -> anyhow::Result<()> {
             roads.len() * speeds.len()
         );
     }
-    let method = if args.spectral {
-        RideMethod::Spectral {
-            points: args.points,
-        }
-    } else {
-        RideMethod::Time {
-            duration: args.duration,
-            seed: args.seed.unwrap_or(1),
-            dt: args.dt.unwrap_or(1e-3),
-        }
-    };
+    let method = method_of(args);
     let vehicle = Vehicle::new(&sys)?;
-    let plot_sensor = match &args.plot_sensor {
-        Some(s) if sys.model.sensors.iter().any(|x| &x.name == s) => s.clone(),
-        Some(s) => anyhow::bail!(
-            "--plot-sensor {s}: no such sensor (the posture has {})",
-            sys.model
-                .sensors
-                .iter()
-                .map(|x| x.name.as_str())
-                .collect::<Vec<_>>()
-                .join(", ")
-        ),
-        None => sys
-            .model
-            .sensors
-            .first()
-            .map(|s| s.name.clone())
-            .unwrap_or_default(),
-    };
+    check_vehicle_stability(args, &sys, &vehicle)?;
+    let plot_sensor = plot_sensor(args, &sys.model)?;
     let plan = RidePlan {
         posture: sys.model.name.clone(),
         roads: roads.iter().map(RoadSpec::label).collect(),
@@ -173,6 +149,7 @@ pub fn run(args: &RideArgs) -> anyhow::Result<()> {
         }
     };
     let elapsed = started.elapsed().as_secs_f64();
+    ensure_finite(&sys, &results)?;
     let rows: Vec<seatdyn::output::table::Record> = results
         .iter()
         .flat_map(|(i, r)| files::csv_rows(*i, r))
@@ -182,8 +159,34 @@ pub fn run(args: &RideArgs) -> anyhow::Result<()> {
         _ if args.shard.is_none() => print_sweep(&results, &plan.plot_sensor)?,
         _ => {}
     }
+    write_outputs(args, &plan, &results, &rows, elapsed)
+}
+
+/// How the rides are evaluated, from the arguments.
+fn method_of(args: &RideArgs) -> RideMethod {
+    if args.spectral {
+        RideMethod::Spectral {
+            points: args.points,
+        }
+    } else {
+        RideMethod::Time {
+            duration: args.duration,
+            seed: args.seed.unwrap_or(1),
+            dt: args.dt.unwrap_or(1e-3),
+        }
+    }
+}
+
+/// Writes what was asked for: `--json`, `-o` (the table) and `--report` (a sweep's folder).
+fn write_outputs(
+    args: &RideArgs,
+    plan: &RidePlan,
+    results: &[(usize, RideResult)],
+    rows: &[seatdyn::output::table::Record],
+    elapsed: f64,
+) -> anyhow::Result<()> {
     if let Some(path) = &args.json {
-        let value = match results.as_slice() {
+        let value = match results {
             [(_, one)] => files::ride_json(one),
             many => {
                 serde_json::Value::Array(many.iter().map(|(_, r)| files::ride_json(r)).collect())
@@ -196,16 +199,105 @@ pub fn run(args: &RideArgs) -> anyhow::Result<()> {
         .with_context(|| format!("writing {}", path.display()))?;
     }
     if let Some(path) = &args.output {
-        write_atomic(path, |w| files::write_csv(w, &rows))
+        write_atomic(path, |w| files::write_csv(w, rows))
             .with_context(|| format!("writing {}", path.display()))?;
     }
     if let Some(dir) = &args.report {
-        let written = files::write_sweep(dir, &plan, args.shard, &rows)?;
+        let written = files::write_sweep(dir, plan, args.shard, rows)?;
         eprintln!(
             "{} rides in {elapsed:.2} s; wrote {}",
             results.len(),
             super::list_paths(&written)
         );
+    }
+    Ok(())
+}
+
+/// A linear result of a model that grows away from its equilibrium is meaningless (`--spectral` is
+/// refused); a time run is still what the nonlinear model does (warned).
+fn check_vehicle_stability(
+    args: &RideArgs,
+    sys: &seatdyn::mechanics::System,
+    vehicle: &Vehicle,
+) -> anyhow::Result<()> {
+    if let Err(e) = seatdyn::analysis::linear::stability::check_stability(&sys.model, &vehicle.lin)
+    {
+        if args.spectral {
+            return Err(e.into());
+        }
+        eprintln!("warning: {e}\n  (the ride is stepped in time, but the body will move away from the posture)");
+    }
+    Ok(())
+}
+
+/// The sensor the sweep plot shows: `--plot-sensor`, or the model's first.
+fn plot_sensor(args: &RideArgs, model: &seatdyn::model::Model) -> anyhow::Result<String> {
+    Ok(match &args.plot_sensor {
+        Some(s) if model.sensors.iter().any(|x| &x.name == s) => s.clone(),
+        Some(s) => anyhow::bail!(
+            "--plot-sensor {s}: no such sensor (the posture has {})",
+            model
+                .sensors
+                .iter()
+                .map(|x| x.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        None => model
+            .sensors
+            .first()
+            .map(|s| s.name.clone())
+            .unwrap_or_default(),
+    })
+}
+
+/// Refuses a `--report` folder whose files would replace an input, and warns of a profile that does not
+/// start at the vehicle's rest height (a step under every tyre at t = 0).
+fn refuse_report_and_warn_steps(
+    args: &RideArgs,
+    read: &ReadFiles,
+    roads: &[RoadSpec],
+) -> anyhow::Result<()> {
+    if let Some(dir) = &args.report {
+        let sfx = seatdyn::output::ride::shard_suffix(args.shard);
+        let names = [
+            format!("ride{sfx}.csv"),
+            format!("ride-plan{sfx}.json"),
+            "ride.svg".to_string(),
+        ];
+        let names: Vec<&str> = names.iter().map(String::as_str).collect();
+        super::refuse_report_dir(read, dir, &names, &[])?;
+    }
+    for road in roads {
+        if let RoadSpec::Profile(p) = road {
+            let z0 = p.start_elevation();
+            if z0 != 0.0 {
+                eprintln!(
+                    "warning: --road {}: the profile starts at {z0} m, but the vehicle stands at rest on z = 0: every tyre meets a step of {z0} m at t = 0\n  hint: give elevations relative to the start (subtract {z0} m)",
+                    road.label()
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Refuses results that hold a number that is not finite, naming it and the ride.
+fn ensure_finite(
+    sys: &seatdyn::mechanics::System,
+    results: &[(usize, RideResult)],
+) -> anyhow::Result<()> {
+    for (_, r) in results {
+        seatdyn::output::finite::ensure_finite(
+            r,
+            &format!(
+                "{} on road {} at {} m/s",
+                sys.model.posture_file.display(),
+                r.road.label(),
+                r.speed_m_s
+            ),
+            "an input far out of range (a unit error) or a model that cannot be evaluated gives this",
+        )?;
     }
     Ok(())
 }
@@ -325,6 +417,13 @@ fn print_summary(r: &RideResult) -> anyhow::Result<()> {
             s.seat_pan_a_w,
             s.floor_a_w,
             s.seat
+        )?;
+    }
+    if let Some((n, length)) = r.road_periods {
+        say!(
+            "  note: the road is {n} periods of one random road of {:.1} km (a table of one is bounded in memory); each period is an exact ISO 8608 sample, and the {:.1} s evaluated are the {n} periods whole",
+            length / 1e3,
+            r.duration_s.unwrap_or(0.0)
         )?;
     }
     for (c, f) in r.lift_off.iter().filter(|(_, f)| *f > 0.0) {

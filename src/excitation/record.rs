@@ -528,13 +528,20 @@ impl Record {
             message: format!("cannot read the record: {e}"),
             hint: None,
         };
+        let not_regular = || {
+            RecordError {
+            line: None,
+            message: "not a regular file: a measured record is read more than once (its means are removed before the run)".into(),
+            hint: Some("save the record to a file first".into()),
+        }
+        };
+        // Asked before opening: opening a FIFO would wait for a writer.
+        if !std::fs::metadata(path).map_err(cannot)?.is_file() {
+            return Err(not_regular());
+        }
         let file = File::open(path).map_err(cannot)?;
         if !file.metadata().map_err(cannot)?.is_file() {
-            return Err(RecordError {
-                line: None,
-                message: "not a regular file: a measured record is read more than once (its means are removed before the run)".into(),
-                hint: Some("save the record to a file first".into()),
-            });
+            return Err(not_regular());
         }
         let source = Arc::new(Source {
             file: Arc::new(file),
@@ -583,6 +590,11 @@ impl Record {
     /// Length of the record (last sample time − first), s.
     pub fn length(&self) -> f64 {
         self.summary.length
+    }
+
+    /// Half the record's mean sampling rate (Hz): the highest frequency it can hold.
+    pub fn nyquist_hz(&self) -> f64 {
+        0.5 * (self.summary.samples - 1) as f64 / self.summary.length
     }
 
     /// The largest |acceleration| of the samples, mean removed (m/s²).

@@ -19,6 +19,7 @@ pub mod csv_rows;
 pub mod definition;
 pub mod error;
 pub mod ids;
+pub mod input;
 pub mod input_file;
 pub mod kinematics;
 pub mod limits;

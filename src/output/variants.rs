@@ -14,6 +14,7 @@ use super::atomic::write_atomic;
 use super::table::CsvOut;
 use crate::batch::{Plan, Shard};
 use crate::model::csv_rows::{CsvError, CsvRows};
+use crate::model::input::{read_bounded, ReadError, MAX_TABLE_BYTES};
 use crate::validation::sensitivity::{summarise, CheckRow, ParameterRow};
 
 /// A shard's plan file: the study's plan and which shard this is.
@@ -24,7 +25,7 @@ pub struct ShardPlan {
     /// This shard.
     pub shard: Shard,
     /// FNV-1a digests of the shard's two CSV files as written, so that `seatdyn merge` refuses a file
-    /// edited or cut afterwards (absent in shards of older versions: then only the rows are checked).
+    /// edited or cut afterwards (a plan without them, from an older version or edited, is refused).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub digests: Option<Digests>,
 }
@@ -47,7 +48,14 @@ pub(crate) fn fnv1a(bytes: &[u8]) -> String {
 }
 
 pub(crate) fn digest_of(path: &Path) -> Result<String, BatchError> {
-    Ok(fnv1a(&std::fs::read(path).map_err(io(path))?))
+    Ok(fnv1a(read_shard_file(path)?.as_bytes()))
+}
+
+/// A shard's file read whole, refused when it is not a regular file (a FIFO planted in a shard folder
+/// would block `merge`) or larger than a table may be.
+pub(crate) fn read_shard_file(path: &Path) -> Result<String, BatchError> {
+    let what = format!("shard file {}", path.display());
+    Ok(read_bounded(path, &what, MAX_TABLE_BYTES)?)
 }
 
 /// Errors reading or merging batch files.
@@ -61,6 +69,9 @@ pub enum BatchError {
         /// Why (not a `source`: the message already says it, once).
         cause: std::io::Error,
     },
+    /// A file that cannot be read to its end (not a regular file, or too large).
+    #[error(transparent)]
+    Read(#[from] ReadError),
     /// A file is not what a batch writes.
     #[error("{path}:{line}: {message}")]
     Format {
@@ -167,6 +178,16 @@ pub fn write(
 type Put<'a> = dyn FnMut(String, &dyn Fn(&mut dyn Write) -> std::io::Result<()>) -> Result<(), BatchError>
     + 'a;
 
+/// A statistic's cell: empty where it is undefined (no finite measured value, or one value for a standard
+/// deviation), so no `NaN` leaves the tool as if it were a number.
+fn statistic(v: f64) -> String {
+    if v.is_finite() {
+        v.to_string()
+    } else {
+        String::new()
+    }
+}
+
 fn write_summaries(
     put: &mut Put<'_>,
     checks: &[CheckRow],
@@ -192,11 +213,11 @@ fn write_summaries(
                 &s.posture,
                 &s.n,
                 &s.pass_rate,
-                &s.mean,
-                &s.std,
-                &s.p05,
-                &s.p50,
-                &s.p95,
+                &statistic(s.mean),
+                &statistic(s.std),
+                &statistic(s.p05),
+                &statistic(s.p50),
+                &statistic(s.p95),
             ])?;
         }
         out.finish()
@@ -205,7 +226,7 @@ fn write_summaries(
         let mut out = CsvOut::new(w, &["check", "posture", "parameter", "correlation"])?;
         for s in &summaries {
             for (p, r) in &s.correlations {
-                out.row(&[&s.id, &s.posture, p, r])?;
+                out.row(&[&s.id, &s.posture, p, &statistic(*r)])?;
             }
         }
         out.finish()
@@ -222,13 +243,10 @@ pub(crate) struct ShardKind {
     pub first_run: &'static str,
 }
 
-/// Reads the shard plans `<prefix>K-of-N.json` in `dirs` and checks that they are the N shards of one
-/// study (the same key, none missing or twice); returns them sorted by path, the study's plan first.
-pub(crate) fn gather<P: serde::de::DeserializeOwned + Clone>(
+/// Every shard plan (`<prefix>K-of-N.json`) in `dirs`, parsed.
+fn read_plans<P: serde::de::DeserializeOwned>(
     dirs: &[PathBuf],
     kind: &ShardKind,
-    shard_of: impl Fn(&P) -> Shard,
-    key_of: impl Fn(&P) -> String,
 ) -> Result<Vec<(PathBuf, P)>, BatchError> {
     let mut shards: Vec<(PathBuf, P)> = Vec::new();
     for dir in dirs {
@@ -236,7 +254,7 @@ pub(crate) fn gather<P: serde::de::DeserializeOwned + Clone>(
             let path = entry.map_err(io(dir))?.path();
             let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
             if name.starts_with(kind.prefix) && name.ends_with(".json") {
-                let text = std::fs::read_to_string(&path).map_err(io(&path))?;
+                let text = read_shard_file(&path)?;
                 let sp: P = serde_json::from_str(&text).map_err(|e| BatchError::Format {
                     path: path.clone(),
                     line: e.line(),
@@ -246,6 +264,18 @@ pub(crate) fn gather<P: serde::de::DeserializeOwned + Clone>(
             }
         }
     }
+    Ok(shards)
+}
+
+/// Reads the shard plans `<prefix>K-of-N.json` in `dirs` and checks that they are the N shards of one
+/// study (the same key, none missing or twice); returns them sorted by path, the study's plan first.
+pub(crate) fn gather<P: serde::de::DeserializeOwned + Clone>(
+    dirs: &[PathBuf],
+    kind: &ShardKind,
+    shard_of: impl Fn(&P) -> Shard,
+    key_of: impl Fn(&P) -> String,
+) -> Result<Vec<(PathBuf, P)>, BatchError> {
+    let mut shards: Vec<(PathBuf, P)> = read_plans(dirs, kind)?;
     // The study is the plan most shards carry, so that a task re-run with other settings is the one
     // named, whichever task it was (ties: the first path).
     shards.sort_by(|a, b| a.0.cmp(&b.0));
@@ -354,8 +384,17 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Vec<PathBuf>, BatchError> {
         let expected: Vec<usize> = sp.shard.indices(sp.plan.variants).collect();
         complete(&cpath, sp.shard, c.iter().map(|r| r.variant), &expected)?;
         complete(&ppath, sp.shard, p.iter().map(|r| r.variant), &expected)?;
-        // What the rows cannot show (an edited value, a duplicated row) the digest does.
-        if let Some(d) = &sp.digests {
+        // What the rows cannot show (an edited value, a duplicated row) the digest does; a plan without
+        // digests (deleted, or of a version before them) cannot vouch for its files.
+        let Some(d) = &sp.digests else {
+            return Err(BatchError::Mismatch(format!(
+                "{} holds no digests of its files: they cannot be checked for edits; rerun array task {k} (`--shard {k}/{n}`)",
+                path.display(),
+                k = sp.shard.k,
+                n = sp.shard.n
+            )));
+        };
+        {
             for (file, want) in [(&cpath, &d.variants), (&ppath, &d.parameters)] {
                 if &digest_of(file)? != want {
                     return Err(BatchError::Mismatch(format!(
@@ -405,7 +444,7 @@ fn complete(
 }
 
 fn read_rows(path: &Path, header: &str) -> Result<Vec<(usize, Vec<String>)>, BatchError> {
-    let text = std::fs::read_to_string(path).map_err(io(path))?;
+    let text = read_shard_file(path)?;
     let malformed = |line: u64, message: String| BatchError::Format {
         path: path.into(),
         line: line as usize,

@@ -19,6 +19,7 @@ pub mod error;
 pub mod result;
 pub mod road;
 pub mod spectral;
+pub mod speed;
 pub mod sweep;
 pub mod time;
 

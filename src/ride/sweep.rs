@@ -81,6 +81,7 @@ pub fn evaluate_observed(
     observe: &mut dyn FnMut(&Sample),
 ) -> Result<RideResult, RideError> {
     let mut lift_off = Vec::new();
+    let mut road_periods = None;
     let road_loads;
     let (sensors, duration, seed, name) = match method {
         RideMethod::Spectral { points } => {
@@ -115,6 +116,7 @@ pub fn evaluate_observed(
             let seed = matches!(road, RoadSpec::Iso8608(_)).then_some(seed);
             lift_off = r.lift_off;
             road_loads = r.road_loads;
+            road_periods = r.road_periods;
             (r.sensors, Some(r.duration_s), seed, "time")
         }
     };
@@ -125,6 +127,7 @@ pub fn evaluate_observed(
         speed_m_s: speed,
         method: name,
         duration_s: duration,
+        road_periods,
         comfort: super::comfort(&sensors),
         seat: super::seat(&sensors),
         sensors,
@@ -132,53 +135,6 @@ pub fn evaluate_observed(
         lift_off,
         road_loads,
     })
-}
-
-/// A `--speed` text that is not a list of speeds (the message says how to write one).
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{0}")]
-pub struct SpeedError(pub String);
-
-/// Speeds from `V` or `FROM:TO:STEP` (m/s, TO included when the steps reach it) or a comma list.
-pub fn parse_speeds(text: &str) -> Result<Vec<f64>, SpeedError> {
-    let bad = || {
-        SpeedError(format!(
-            "--speed `{text}`: write V, V1,V2,… or FROM:TO:STEP in m/s, e.g. 20 or 10:40:5"
-        ))
-    };
-    let num = |s: &str| {
-        s.trim()
-            .parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite() && *v > 0.0)
-    };
-    let parts: Vec<&str> = text.split(':').collect();
-    let speeds: Vec<f64> = match parts.as_slice() {
-        [from, to, step] => {
-            let (a, b, h) = (
-                num(from).ok_or_else(bad)?,
-                num(to).ok_or_else(bad)?,
-                num(step).ok_or_else(bad)?,
-            );
-            if b < a {
-                return Err(bad());
-            }
-            let n = ((b - a) / h + 1e-9).floor() as usize;
-            (0..=n).map(|i| a + h * i as f64).collect()
-        }
-        [list] => list
-            .split(',')
-            .map(|s| num(s).ok_or_else(bad))
-            .collect::<Result<_, _>>()?,
-        _ => return Err(bad()),
-    };
-    if speeds.len() > 100_000 {
-        return Err(SpeedError(format!(
-            "--speed `{text}`: {} speeds; at most 100000",
-            speeds.len()
-        )));
-    }
-    Ok(speeds)
 }
 
 /// The cells of a sweep, road-major: (road index, speed index).

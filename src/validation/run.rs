@@ -10,6 +10,8 @@ use super::checks::{
 };
 use super::datasets::Dataset;
 use super::softening::{softening_check, SOFTENING_POSTURE};
+use crate::analysis::linear::stability::{check_stability, Unstable};
+use crate::analysis::linearise;
 use crate::analysis::time::monitor::rest_warnings;
 use crate::mechanics::{PostureError, System};
 
@@ -30,6 +32,15 @@ pub enum ValidateError {
     /// A posture does not load or has no equilibrium.
     #[error(transparent)]
     Posture(#[from] PostureError),
+    /// A posture whose linear model has a growing mode: every check judges its FRF, which it does not
+    /// have.
+    #[error("{}: {source}", path.display())]
+    Unstable {
+        /// The posture file.
+        path: PathBuf,
+        /// The growing mode.
+        source: Unstable,
+    },
     /// Two postures share one `name`, so they would share rows and plots.
     #[error("{} and {} are both named `{name}`: give one of them another `name:` (e.g. a fitted copy)", first.display(), second.display())]
     SameName {
@@ -69,6 +80,12 @@ pub fn validate_postures(
         for w in rest_warnings(&sys) {
             progress(Stage::Warning(&format!("{}: {w}", p.display())));
         }
+        check_stability(&sys.model, &linearise(&sys)).map_err(|source| {
+            ValidateError::Unstable {
+                path: p.clone(),
+                source,
+            }
+        })?;
         responses.push(posture_response(&sys));
         if sys.model.name == SOFTENING_POSTURE {
             softening_posture = Some(sys);

@@ -26,15 +26,6 @@ const ROOMS: &[&[&str]] = &[
 /// The longest function allowed in src/ (lines from `fn` to its closing brace).
 const MAX_FUNCTION_LINES: usize = 100;
 
-/// Functions still over the limit, each capped at its length today so it can only shrink (issue 18: to be
-/// split; remove a row when its function is). (file, function, lines.)
-const NOT_YET_SPLIT: &[(&str, &str, usize)] = &[
-    ("src/cli/ride.rs", "run", 130),
-    ("src/output/variants.rs", "gather", 103),
-    ("src/ride/time.rs", "ride", 125),
-    ("src/validation/datasets.rs", "parse_sidecar", 120),
-];
-
 struct Source {
     files: BTreeMap<PathBuf, String>,
 }
@@ -526,15 +517,9 @@ fn functions(src: &Source) -> Vec<(PathBuf, usize, String, usize)> {
 #[test]
 fn functions_are_short() {
     let src = Source::read();
-    let cap = |file: &Path, name: &str| {
-        NOT_YET_SPLIT
-            .iter()
-            .find(|(f, n, _)| Path::new(f) == file && *n == name)
-            .map_or(MAX_FUNCTION_LINES, |row| row.2)
-    };
     let mut long: Vec<_> = functions(&src)
         .into_iter()
-        .filter(|f| f.3 > cap(&f.0, &f.2))
+        .filter(|f| f.3 > MAX_FUNCTION_LINES)
         .map(|(f, l, name, len)| format!("{}:{l}: {name} ({len} lines)", f.display()))
         .collect();
     long.sort();

@@ -4,6 +4,7 @@
 //! the spectral result.
 
 use std::f64::consts::PI;
+use std::process::Command;
 
 use nalgebra::{Complex, DMatrix};
 use seatdyn::exposure::Weighting;
@@ -468,6 +469,45 @@ fn a_sharded_sweep_merges_into_the_unsharded_files() {
         !out.status.success()
             && err.contains("shard 3 of 4 is missing")
             && err.contains("--shard 3/4"),
+        "{err}"
+    );
+    // A FIFO in place of a shard's table is refused, not read (merge would wait for a writer forever).
+    let planted = dir.path().join("part4/ride-4-of-4.csv");
+    assert!(
+        planted.exists(),
+        "the shard's table is where this test expects it"
+    );
+    std::fs::remove_file(&planted).unwrap();
+    assert!(Command::new("mkfifo")
+        .arg(&planted)
+        .status()
+        .unwrap()
+        .success());
+    let mut child = Command::new(env!("CARGO_BIN_EXE_seatdyn"))
+        .args([
+            "merge",
+            &parts[0],
+            &parts[1],
+            &parts[2],
+            &parts[3],
+            "-o",
+            &p("fifo"),
+        ])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let started = std::time::Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if started.elapsed().as_secs() > 30 {
+            child.kill().unwrap();
+            panic!("merge waits on a FIFO in a shard folder");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("not a regular file"),
         "{err}"
     );
 }

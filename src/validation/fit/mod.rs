@@ -26,6 +26,8 @@ pub use joint::{
     JointParam, JointProblem, JointReport, Term, TermKind as JointTermKind, TermValue,
 };
 pub use objective::{Target, TargetKind};
-pub use problem::{fit_grid, Evaluation, FitOptions, FitProblem, FitReport, StartResult};
+pub use problem::{
+    fit_grid, Evaluation, FitOptions, FitProblem, FitReport, StartResult, MAX_STARTS,
+};
 pub use search::{fit, IterationProgress};
 pub use spec::{FitSpec, OutputSpec, ParamSpec, SpecLine, TermSource, TermSpec};
