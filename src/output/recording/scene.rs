@@ -324,7 +324,8 @@ impl<'a> Scene<'a> {
             let [x, z] = self.scale_origin(k);
             let step = SWATCH_STEP * self.label_scale();
             let at = |i: usize| [x as f32, y, (z - step * i as f64) as f32];
-            positions.push(at(0));
+            // The title (two lines) one step higher than a one-line label, clear of the first swatch.
+            positions.push([x as f32, y, (z + step) as f32]);
             colours.push(Color::from_rgb(235, 235, 235));
             radii.push(0.001f32);
             labels.push(scale.title.clone());
