@@ -129,11 +129,18 @@ pub fn write(
         ];
         let mut out = CsvOut::new(w, &header)?;
         for c in checks {
+            // Only finite numbers leave the tool: a value that is not defined (the equilibrium of an
+            // unstable variant) is an empty cell, read back as undefined by `merge`.
+            let measured = if c.measured.is_finite() {
+                c.measured.to_string()
+            } else {
+                String::new()
+            };
             out.row(&[
                 &c.variant,
                 &c.posture,
                 &c.id,
-                &c.measured,
+                &measured,
                 &c.applicable,
                 &c.passed,
             ])?;
@@ -485,7 +492,10 @@ fn read_checks(path: &Path) -> Result<Vec<CheckRow>, BatchError> {
                 variant: parse(path, line, &f[0])?,
                 posture: f[1].clone(),
                 id: f[2].clone(),
-                measured: parse(path, line, &f[3])?,
+                measured: match f[3].as_str() {
+                    "" => f64::NAN,
+                    cell => parse(path, line, cell)?,
+                },
                 applicable: parse(path, line, &f[4])?,
                 passed: parse(path, line, &f[5])?,
             })

@@ -407,6 +407,21 @@ fn run_case(c: &Case) -> Result<(), String> {
     if !unchanged(&before) {
         wrong.push("an input file changed".into());
     }
+    // Only finite numbers leave the tool: no table the command wrote holds a NaN or an infinity.
+    for (path, bytes) in inputs(dir.path()) {
+        let new = !before.iter().any(|(p, _)| *p == path);
+        let text = bytes.map(|b| String::from_utf8_lossy(&b).into_owned());
+        if let (true, true, Some(text)) = (new, path.extension().is_some_and(|e| e == "csv"), text)
+        {
+            let cells = text.lines().flat_map(|l| l.split(','));
+            if let Some(bad) = cells
+                .map(str::trim)
+                .find(|c| matches!(*c, "NaN" | "inf" | "-inf"))
+            {
+                wrong.push(format!("{} holds `{bad}`", path.display()));
+            }
+        }
+    }
     if wrong.is_empty() {
         Ok(())
     } else {
