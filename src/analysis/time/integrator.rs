@@ -186,6 +186,17 @@ impl Scratch {
     }
 }
 
+/// Evaluates `sys` at `c` with the inputs' displacements and velocities `u`, leaving the residual in `eval`.
+fn evaluate_at(
+    sys: &System,
+    contact: ContactLaw,
+    (u, ud): (&[f64], &[f64]),
+    c: Coordinates<f64>,
+    eval: &mut Evaluation<f64>,
+) {
+    sys.evaluate(c, InputMotion { u, ud }, contact, eval);
+}
+
 /// Integrates `sys` from its static equilibrium at rest under the input motion `input`.
 /// `progress` is called with the simulated time after every output sample.
 pub fn simulate(
@@ -389,34 +400,20 @@ impl Stepper<'_> {
             qd: v.as_slice(),
             qdd: qdd.as_slice(),
         };
-        self.sys.evaluate(
-            c,
-            InputMotion {
-                u: &self.d.u,
-                ud: &self.d.ud,
-            },
-            self.opts.contact,
-            &mut self.d.eval,
-        );
+        let d = &mut self.d;
+        evaluate_at(self.sys, self.opts.contact, (&d.u, &d.ud), c, &mut d.eval);
         DVector::from_column_slice(&self.d.eval.residual)
     }
 
     /// Evaluates at the workspace's iterate (q, q̇, q̈); the residual is left in `self.d.eval`.
     fn evaluate_iterate(&mut self) {
+        let d = &mut self.d;
         let c = Coordinates {
-            q: self.d.scratch.q.as_slice(),
-            qd: self.d.scratch.v.as_slice(),
-            qdd: self.d.scratch.qdd.as_slice(),
+            q: d.scratch.q.as_slice(),
+            qd: d.scratch.v.as_slice(),
+            qdd: d.scratch.qdd.as_slice(),
         };
-        self.sys.evaluate(
-            c,
-            InputMotion {
-                u: &self.d.u,
-                ud: &self.d.ud,
-            },
-            self.opts.contact,
-            &mut self.d.eval,
-        );
+        evaluate_at(self.sys, self.opts.contact, (&d.u, &d.ud), c, &mut d.eval);
     }
 
     fn inputs_at(&mut self, t: f64) {
