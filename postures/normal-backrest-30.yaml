@@ -49,10 +49,10 @@ couplings:
   - name: ischial
     a: { link: pelvis, point: [0.00000, 0.0, -0.09000] }
     b: { support: seat_pan }
-    # normal k1, c1: FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, fitted before the softening search and the feet's law; models/README.md) (first start: Wei & Griffin (1998) J Sound Vib 212:855, 42.9 kN/m, 721 N s/m); shear ASSUMED
+    # normal k1, c1: FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, fitted before the softening search and the feet's law; models/README.md) (first start: Wei & Griffin (1998) J Sound Vib 212:855, 42.9 kN/m, 721 N s/m); shear ASSUMED; normal k1 here x1.4, the backrest's: Liang & Chiang 2008 Table 5 kv2 with a vertical or inclined backrest (*3, 212275 N/m) over kv2 without (*2, 151625 N/m), the `scale` of models/fits/occupant-joint.yaml
     # normal: standard-linear-solid chain with a slip damper in `series` (see models/tools/occupant.py); series damping (the slip damper's small-amplitude slope) FITTED jointly (models/fits/occupant-joint.yaml); series stiffness and slip_force FITTED by the softening search against Fairley & Griffin (1989) (models/README.md)
     # pitch: buttock pressure distribution (Winkler patch k L^2/12), FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, fitted before the softening search and the feet's law; models/README.md)
-    normal: { stiffness: 128366, damping: 2238.08, series: { stiffness: 20000, damping: 9505.42, slip_force: 110 } }
+    normal: { stiffness: 179713, damping: 2238.08, series: { stiffness: 20000, damping: 9505.42, slip_force: 110 } }
     shear:  { stiffness: 20000, damping: 400 }
     pitch:  { stiffness: 1692.22, damping: 37.6655 }
     unilateral: true

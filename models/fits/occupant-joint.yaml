@@ -11,6 +11,7 @@ postures:
   - ../../postures/erect-no-backrest.yaml
   - ../../postures/normal-no-backrest.yaml
   - ../../postures/normal-backrest-vertical.yaml
+  - ../../postures/normal-backrest-12.yaml
   - ../../postures/normal-backrest-20.yaml
 
 # Set in every posture that has the path. The tissue contacts are standard-linear-solid chains
@@ -21,6 +22,14 @@ shared:
   - path: couplings.ischial.normal.stiffness
     bounds: [2.0e4, 1.5e5]
     source: "ASSUMED range spanning published buttock vertical stiffness: Cho & Yoon 2001 36 kN/m (Liang & Chiang 2008 Table 4), Wei & Griffin 1998 42.9 kN/m, Liang & Chiang 2008 Table 5 kv2 151.6 kN/m"
+    # The buttock under the pelvis is stiffer when the back is supported: Liang & Chiang (2008) fitted one
+    # kv2 without a backrest (*2, 151625 N/m) and another with a vertical or inclined backrest (*3, 212275 N/m),
+    # a ratio of 1.40 that their model needs to follow Wang et al.'s (2004) higher resonance with a backrest.
+    # The bounds and the fitted value are those of the postures without a backrest.
+    scale:
+      factor: 1.4
+      postures: [normal-backrest-vertical, normal-backrest-12, normal-backrest-20]
+      source: "Liang & Chiang 2008 Table 5: kv2 with a vertical or inclined backrest (*3, 212275 N/m) over kv2 without (*2, 151625 N/m)"
   - path: couplings.ischial.normal.damping
     bounds: [200, 1.0e4]
     source: "ASSUMED range spanning Wei & Griffin 1998 721 N s/m and Liang & Chiang 2008 Table 5 cv1 8010 N s/m"
@@ -69,9 +78,11 @@ terms:
   - {posture: erect-no-backrest, dataset: ../../data/biodynamics/curves/boileau-wu-rakheja-1998-idealised-stht.csv, weight: 1, range: 1}
   - {posture: normal-no-backrest, dataset: ../../data/biodynamics/curves/wang-rakheja-boileau-2004-nvf-am.csv, weight: 1}
   - {posture: normal-backrest-vertical, dataset: ../../data/biodynamics/curves/wang-rakheja-boileau-2004-bvf-am.csv, weight: 1}
+  - {posture: normal-backrest-12, dataset: ../../data/biodynamics/curves/wang-rakheja-boileau-2004-bif-am.csv, weight: 1}
   - {posture: erect-no-backrest, target: am_static, weight: 1}
   - {posture: normal-no-backrest, target: am_static, weight: 1}
   - {posture: normal-backrest-vertical, target: am_static, weight: 1}
+  - {posture: normal-backrest-12, target: am_static, weight: 1}
   - {posture: normal-backrest-20, target: am_static, weight: 1}
 
 # Evaluated before and after, never in the cost: the apparent mass of the erect posture (Boileau et al.), a

@@ -243,6 +243,12 @@ CONTACTS = {
     "hands_wheel": ((2.0e4, 2.0e2), (2.0e4, 2.0e2), "ASSUMED (a light grip on the wheel rim)"),
 }
 
+# The buttock under the pelvis is stiffer when the back is supported: Liang & Chiang (2008) Table 5 gives kv2
+# without a backrest (*2, 151625 N/m) and with a vertical or inclined backrest (*3, 212275 N/m). The same ratio
+# multiplies the fitted ischial k1 in every posture with a backrest (`scale` in models/fits/occupant-joint.yaml).
+BACK_SEAT_RATIO = 212275.0 / 151625.0
+BACK_SEAT_NOTE = ("normal k1 here x1.4, the backrest's: Liang & Chiang 2008 Table 5 kv2 with a vertical or inclined "
+                  "backrest (*3, 212275 N/m) over kv2 without (*2, 151625 N/m), the `scale` of models/fits/occupant-joint.yaml")
 SOFT_KS = float(os.environ.get("SEATDYN_SOFT_KS", "2.0e4"))   # set by the softening search (models/README.md)
 SOFT_F = float(os.environ.get("SEATDYN_SOFT_F", "110"))
 BACK_SLIP = F["couplings.lumbar_back.shear.series.damping;couplings.thoracic_back.shear.series.damping"]
@@ -516,6 +522,9 @@ def posture(name, p, seg, g, s_l, urdf_rel, viscera_mass):
     L.append("couplings:")
     for cname, lk, pt, target, uni in contacts:
         (kn, cn), (ks, cs), note = CONTACTS[cname]
+        if cname == "ischial" and p["backrest"] is not None:
+            kn *= BACK_SEAT_RATIO
+            note = note + "; " + BACK_SEAT_NOTE
         extra = dict(CONTACT_LAWS.get(cname, {}))
         if p.get("car_seat") and cname in CAR_SEAT:
             extra.pop("normal_series", None), extra.pop("shear_series", None)

@@ -275,7 +275,11 @@ fn print_applies(problem: &JointProblem) -> anyhow::Result<()> {
         } else {
             "shared"
         };
-        say!("{kind} {} -> {}", p.label(), to.join(", "))?;
+        let scale = p.spec.scale.as_ref().map_or(String::new(), |sc| {
+            let on: Vec<&str> = p.scaled.iter().map(|i| names[*i]).collect();
+            format!(" (x{} in {})", sc.factor, on.join(", "))
+        });
+        say!("{kind} {} -> {}{scale}", p.label(), to.join(", "))?;
     }
     Ok(())
 }

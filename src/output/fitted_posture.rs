@@ -492,11 +492,15 @@ pub fn joint_provenance(
             continue;
         }
         let with: Vec<&str> = jp.applies.iter().map(|(i, _)| names[*i]).collect();
-        let scope = match &jp.spec.posture {
+        let mut scope = match &jp.spec.posture {
             Some(_) => "specific to this posture".to_string(),
             None => format!("shared by {}", with.join(", ")),
         };
         let (v0, v) = (report.initial[j], report.values[j]);
+        if let Some(sc) = jp.spec.scale.as_ref().filter(|_| jp.scaled.contains(&p)) {
+            let here = v * sc.factor;
+            scope.push_str(&format!("; here x{} = {here:.6e} ({})", sc.factor, sc.source));
+        }
         h.push(format!(
             "  {} [{:e}, {:e}] ({}; {scope}): {v0:e} -> {v:.6e}{}",
             jp.label(),
@@ -550,7 +554,7 @@ pub fn write_joint_fitted(
                 jp.applies
                     .iter()
                     .filter(|(i, _)| *i == p)
-                    .flat_map(move |(_, qs)| qs.iter().map(move |q| (q, *v)))
+                    .flat_map(move |(_, qs)| qs.iter().map(move |q| (q, *v * jp.factor(p))))
             })
             .collect();
         let name = problem
@@ -626,6 +630,8 @@ struct ParamRow<'a> {
     start: f64,
     fitted: f64,
     at_bound: &'static str,
+    /// `x1.4 in a;b` for a scaled shared parameter, empty otherwise.
+    scale: String,
 }
 
 /// One term in the joint fit's report.
@@ -686,6 +692,10 @@ fn param_rows<'a>(problem: &'a JointProblem, report: &JointReport) -> Vec<ParamR
             start: report.initial[j],
             fitted: report.values[j],
             at_bound: p.at_bound(report.values[j]).trim().trim_matches(['(', ')']),
+            scale: p.spec.scale.as_ref().map_or(String::new(), |sc| {
+                let on: Vec<&str> = p.scaled.iter().map(|i| names[*i]).collect();
+                format!("x{} in {}", sc.factor, on.join(";"))
+            }),
         })
         .collect()
 }

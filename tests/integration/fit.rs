@@ -396,16 +396,27 @@ mod joint {
     /// The example (`example-upright`) and a variant (`example-variant`, lumbar stiffness `lumbar_k`),
     /// both with buttock tissue (k, c), written to `dir/<file>`.
     fn postures(dir: &Path, file: (&str, &str), k: f64, c: f64, lumbar_k: f64) -> [PathBuf; 2] {
-        let ischial = format!(
-            "    normal: {{ stiffness: {k:e}, damping: {c:e} }}\n    shear:  {{ stiffness: 2.0e4"
-        );
-        let a = edited_example(dir, file.0, &[(ISCHIAL, &ischial)]);
+        scaled_postures(dir, file, (k, 1.0), c, lumbar_k)
+    }
+
+    /// As [`postures`], the variant's buttock stiffness `k.0 * k.1`.
+    fn scaled_postures(
+        dir: &Path,
+        file: (&str, &str),
+        k: (f64, f64),
+        c: f64,
+        lumbar_k: f64,
+    ) -> [PathBuf; 2] {
+        let ischial = |k: f64| {
+            format!("    normal: {{ stiffness: {k:e}, damping: {c:e} }}\n    shear:  {{ stiffness: 2.0e4")
+        };
+        let a = edited_example(dir, file.0, &[(ISCHIAL, &ischial(k.0))]);
         let lumbar = format!("lumbar: {{ stiffness: {lumbar_k:e}, damping: 40.0 }}");
         let b = edited_example(
             dir,
             file.1,
             &[
-                (ISCHIAL, &ischial),
+                (ISCHIAL, &ischial(k.0 * k.1)),
                 ("name: example-upright", "name: example-variant"),
                 ("lumbar: { stiffness: 1.5e3, damping: 40.0 }", &lumbar),
             ],
@@ -555,6 +566,59 @@ mod joint {
             text.contains("held out: am_static [posture example-variant]"),
             "{text}"
         );
+    }
+
+    #[test]
+    fn a_scaled_shared_parameter_keeps_its_ratio_and_recovers_the_base_value() {
+        // Truth: the variant's buttock 1.4 times the example's (as Liang & Chiang's kv2 with a backrest);
+        // the spec states the ratio, so one value fits both and each posture gets its own.
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        let truth = scaled_postures(d, ("truth-a.yaml", "truth-b.yaml"), (ISCHIAL_K, 1.4), ISCHIAL_C, 1.5e3);
+        dataset_from(d, &truth[0], "a-am", "AM_seat_pan_z", false);
+        dataset_from(d, &truth[1], "b-am", "AM_seat_pan_z", false);
+        scaled_postures(d, ("a.yaml", "b.yaml"), (2.0 * ISCHIAL_K, 1.4), ISCHIAL_C, 1.5e3);
+        let spec = write(
+            d,
+            "spec.yaml",
+            "postures: [a.yaml, b.yaml]\n\
+             shared:\n\
+             \x20 - path: couplings.ischial.normal.stiffness\n\
+             \x20   bounds: [1e4, 2e5]\n\
+             \x20   source: test\n\
+             \x20   scale: {factor: 1.4, postures: [example-variant], source: test ratio}\n\
+             terms:\n\
+             \x20 - {posture: example-upright, dataset: a-am.csv}\n\
+             \x20 - {posture: example-variant, dataset: b-am.csv}\n\
+             starts: 1\nseed: 1\nmax_iters: 200\noutput: {dir: out}\n",
+        );
+        let problem = problem(&spec);
+        assert_eq!(problem.initial_values(), [2.0 * ISCHIAL_K]);
+        let report = fit_joint(&problem, None).unwrap();
+        assert!((report.values[0] / ISCHIAL_K - 1.0).abs() < 1e-4, "{:?}", report.values);
+        assert!(report.after.cost < 1e-10, "{}", report.after.cost);
+        std::fs::create_dir_all(d.join("out")).unwrap();
+        let written = write_joint_fitted(&problem, &report, "seatdyn fit --spec (test)").unwrap();
+        let k = |p: &Path| {
+            let m = model(p);
+            Parameter::find(&m, "couplings.ischial.normal.stiffness").unwrap().get(&m)
+        };
+        assert_eq!(k(&written[0]), report.values[0]);
+        assert_eq!(k(&written[1]), report.values[0] * 1.4);
+        assert!(read(&written[1]).contains("here x1.4"), "{}", read(&written[1]));
+        // A scale on a posture the parameter does not reach, or a factor that is no ratio, is refused.
+        for (from, to, expect) in [
+            ("postures: [example-variant]", "postures: [example-varient]", "unknown posture"),
+            ("factor: 1.4", "factor: 0", "finite and > 0"),
+        ] {
+            let bad = write(d, "bad.yaml", &read(&spec).replace(from, to));
+            let err = match FitSpec::load(&bad).map(JointProblem::from_spec) {
+                Ok(Ok(_)) => panic!("{to}: accepted"),
+                Ok(Err(e)) => e.to_string(),
+                Err(e) => e.to_string(),
+            };
+            assert!(err.contains("bad.yaml:") && err.contains(expect), "{to}: {err}");
+        }
     }
 
     #[test]

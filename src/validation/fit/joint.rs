@@ -42,12 +42,22 @@ pub struct JointParam {
     pub spec: ParamSpec,
     /// (posture index, the parameters of `spec.paths` in that posture).
     pub applies: Vec<(usize, Vec<Parameter>)>,
+    /// The postures (indices) that take `spec.scale`'s factor.
+    pub scaled: Vec<usize>,
 }
 
 impl JointParam {
     /// `a` or `a,b` (tied), as in the spec.
     pub fn label(&self) -> String {
         self.spec.paths.join(",")
+    }
+
+    /// The factor the fitted value is multiplied by in posture `p` (1 unless `spec.scale` names it).
+    pub fn factor(&self, p: usize) -> f64 {
+        match &self.spec.scale {
+            Some(sc) if self.scaled.contains(&p) => sc.factor,
+            _ => 1.0,
+        }
     }
 
     /// ` (at the lower bound)` / ` (at the upper bound)` when `v` is within 1e-6 (relative) of one.
@@ -229,7 +239,7 @@ impl JointProblem {
             .iter()
             .map(|p| {
                 let (i, q) = &p.applies[0];
-                q[0].get(&self.models[*i])
+                q[0].get(&self.models[*i]) / p.factor(*i)
             })
             .collect()
     }
@@ -240,7 +250,7 @@ impl JointProblem {
         for (p, v) in self.params.iter().zip(values) {
             for (i, qs) in &p.applies {
                 for q in qs {
-                    q.set(&mut models[*i], *v);
+                    q.set(&mut models[*i], *v * p.factor(*i));
                 }
             }
         }
@@ -576,10 +586,41 @@ fn resolve_param(spec: &ParamSpec, models: &[Model]) -> Result<JointParam, FitEr
         &first[1..],
         &format!("`{}`", spec.paths.join(",")),
     )?;
+    let scaled = scaled_postures(spec, &applies, models)?;
     Ok(JointParam {
         spec: spec.clone(),
         applies,
+        scaled,
     })
+}
+
+/// The postures `spec.scale` names, each one the parameter applies to.
+fn scaled_postures(
+    spec: &ParamSpec,
+    applies: &[(usize, Vec<Parameter>)],
+    models: &[Model],
+) -> Result<Vec<usize>, FitError> {
+    let Some(sc) = &spec.scale else {
+        return Ok(Vec::new());
+    };
+    let mut out = Vec::new();
+    for name in &sc.postures {
+        let i = posture_index(models, name, &spec.at)?;
+        if !applies.iter().any(|(j, _)| *j == i) {
+            return Err(spec
+                .at
+                .error(
+                    format!(
+                        "`{}`: the scale names posture `{name}`, which has no such path",
+                        spec.paths.join(",")
+                    ),
+                    "scale the postures the parameter applies to (the fit prints them)",
+                )
+                .into());
+        }
+        out.push(i);
+    }
+    Ok(out)
 }
 
 fn check_duplicates(params: &[JointParam], models: &[Model]) -> Result<(), FitError> {

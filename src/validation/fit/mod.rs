@@ -30,4 +30,4 @@ pub use problem::{
     fit_grid, Evaluation, FitOptions, FitProblem, FitReport, StartResult, MAX_STARTS,
 };
 pub use search::{fit, IterationProgress};
-pub use spec::{FitSpec, OutputSpec, ParamSpec, SpecLine, TermSource, TermSpec};
+pub use spec::{FitSpec, OutputSpec, ParamSpec, ScaleSpec, SpecLine, TermSource, TermSpec};

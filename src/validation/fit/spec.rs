@@ -25,6 +25,15 @@ struct RawParam {
     bounds: [f64; 2],
     source: String,
     posture: Option<String>,
+    scale: Option<RawScale>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScale {
+    factor: f64,
+    postures: Vec<String>,
+    source: String,
 }
 
 #[derive(Debug, Deserialize)]
@@ -108,8 +117,23 @@ pub struct ParamSpec {
     pub source: String,
     /// The posture it is specific to (None: shared by every posture that has it).
     pub posture: Option<String>,
+    /// A fixed ratio between postures of a shared parameter (None: the same value in all).
+    pub scale: Option<ScaleSpec>,
     /// Where in the spec.
     pub at: SpecLine,
+}
+
+/// A shared parameter's fixed ratio: in the named postures the value set is the fitted one times
+/// `factor` (Liang & Chiang's kv2, stiffer with a backrest than without, is one such published ratio).
+/// The bounds and the reported value are those of the unscaled postures.
+#[derive(Debug, Clone)]
+pub struct ScaleSpec {
+    /// The ratio (finite, > 0).
+    pub factor: f64,
+    /// The postures (their `name:`) that take it.
+    pub postures: Vec<String>,
+    /// Where the ratio comes from.
+    pub source: String,
 }
 
 /// What a term compares.
@@ -306,13 +330,43 @@ fn param(p: &RawParam, at: SpecLine, specific: bool) -> Result<ParamSpec, LoadEr
             HINT,
         ));
     }
+    let scale = p
+        .scale
+        .as_ref()
+        .map(|sc| scale(sc, &paths[0], specific, &at))
+        .transpose()?;
     Ok(ParamSpec {
         paths: paths.into_iter().map(|s| s.trim().to_string()).collect(),
         lo,
         hi,
         source: p.source.trim().to_string(),
         posture: p.posture.clone(),
+        scale,
         at,
+    })
+}
+
+const SCALE_HINT: &str = "scale: {factor: 1.4, postures: [NAME, ...], source: \"the reference of the ratio\"} \
+    on a shared parameter: in those postures the value set is the fitted one times the factor";
+
+fn scale(sc: &RawScale, path: &str, specific: bool, at: &SpecLine) -> Result<ScaleSpec, LoadError> {
+    let fail = |why: String| Err(at.error(format!("`{path}`: {why}"), SCALE_HINT));
+    if specific {
+        return fail("`scale` applies to a shared parameter (a specific one has one posture)".into());
+    }
+    if !(sc.factor.is_finite() && sc.factor > 0.0) {
+        return fail(format!("the scale factor must be finite and > 0 (got {})", sc.factor));
+    }
+    if sc.postures.is_empty() || sc.postures.iter().any(|s| s.trim().is_empty()) {
+        return fail("`scale.postures` names no posture".into());
+    }
+    if sc.source.trim().is_empty() {
+        return fail("`scale.source` is empty".into());
+    }
+    Ok(ScaleSpec {
+        factor: sc.factor,
+        postures: sc.postures.iter().map(|s| s.trim().to_string()).collect(),
+        source: sc.source.trim().to_string(),
     })
 }
 
