@@ -7,8 +7,9 @@
 # Springs fitted jointly (models/fits/occupant-joint.yaml) against
 #   dataset:data/biodynamics/curves/boileau-wu-rakheja-1998-idealised-stht.csv (erect-no-backrest),
 #   dataset:data/biodynamics/curves/wang-rakheja-boileau-2004-nvf-am.csv (normal-no-backrest),
-#   dataset:data/biodynamics/curves/wang-rakheja-boileau-2004-bvf-am.csv (normal-backrest-vertical)
-#   and the static apparent mass of four postures; Boileau et al.'s apparent mass and the Fairley & Griffin
+#   dataset:data/biodynamics/curves/wang-rakheja-boileau-2004-bvf-am.csv (normal-backrest-vertical),
+#   dataset:data/biodynamics/curves/wang-rakheja-boileau-2004-bif-am.csv (normal-backrest-12)
+#   and the static apparent mass of five postures; Boileau et al.'s apparent mass and the Fairley & Griffin
 #   1-DoF curve were held out (validation only).
 schema: 1
 name: normal-backrest-vertical
@@ -30,13 +31,13 @@ pose:                             # deg, from the segment orientations of this p
   shoulder: -0.3357
   elbow: -57.5310
 joints:
-  lumbar_axial:  { stiffness: 414925, damping: 1200 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, fitted before the softening search and the feet's law; models/README.md); damping ASSUMED
-  lumbar:        { stiffness: 426.187, damping: 40 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, fitted before the softening search and the feet's law; models/README.md) (tied to thoracic; above the trunk's gravity stiffness m g l ~ 100 N m/rad); damping ASSUMED
-  thoracic:      { stiffness: 426.187, damping: 40 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, fitted before the softening search and the feet's law; models/README.md) (tied to lumbar); damping ASSUMED
+  lumbar_axial:  { stiffness: 419257, damping: 1200 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, refitted for issue 23 with the softening search's values, the feet's law and the backrest's buttock ratio in place; models/README.md); damping ASSUMED
+  lumbar:        { stiffness: 150.431, damping: 40 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, refitted for issue 23 with the softening search's values, the feet's law and the backrest's buttock ratio in place; models/README.md) (tied to thoracic; above the trunk's gravity stiffness m g l ~ 100 N m/rad); damping ASSUMED
+  thoracic:      { stiffness: 150.431, damping: 40 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, refitted for issue 23 with the softening search's values, the feet's law and the backrest's buttock ratio in place; models/README.md) (tied to lumbar); damping ASSUMED
   visc_x:        { stiffness: 5000, damping: 100 }   # ASSUMED (fore-aft suspension of the viscera, about 5 Hz)
-  visc_z:        { stiffness: 13053.1, damping: 128.911 }   # FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, fitted before the softening search and the feet's law; models/README.md)
-  neck:          { stiffness: 305.992, damping: 8 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, fitted before the softening search and the feet's law; models/README.md) (tied to head); damping ASSUMED
-  head:          { stiffness: 305.992, damping: 8 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, fitted before the softening search and the feet's law; models/README.md) (tied to neck); damping ASSUMED
+  visc_z:        { stiffness: 13178.5, damping: 136.756 }   # FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, refitted for issue 23 with the softening search's values, the feet's law and the backrest's buttock ratio in place; models/README.md)
+  neck:          { stiffness: 305.407, damping: 8 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, refitted for issue 23 with the softening search's values, the feet's law and the backrest's buttock ratio in place; models/README.md) (tied to head); damping ASSUMED
+  head:          { stiffness: 305.407, damping: 8 }   # stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, refitted for issue 23 with the softening search's values, the feet's law and the backrest's buttock ratio in place; models/README.md) (tied to neck); damping ASSUMED
   hip:           { stiffness: 500, damping: 20 }   # ASSUMED (passive hip; the thighs also rest on the seat)
   knee:          { stiffness: 500, damping: 20 }   # ASSUMED (passive knee; the feet also rest on the floor)
   shoulder:      { stiffness: 50, damping: 2 }   # ASSUMED (relaxed shoulder; the hands rest in the lap or on the wheel)
@@ -49,19 +50,19 @@ couplings:
   - name: ischial
     a: { link: pelvis, point: [0.00000, 0.0, -0.09000] }
     b: { support: seat_pan }
-    # normal k1, c1: FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, fitted before the softening search and the feet's law; models/README.md) (first start: Wei & Griffin (1998) J Sound Vib 212:855, 42.9 kN/m, 721 N s/m); shear ASSUMED; normal k1 here x1.4, the backrest's: Liang & Chiang 2008 Table 5 kv2 with a vertical or inclined backrest (*3, 212275 N/m) over kv2 without (*2, 151625 N/m), the `scale` of models/fits/occupant-joint.yaml
+    # normal k1, c1: FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, refitted for issue 23 with the softening search's values, the feet's law and the backrest's buttock ratio in place; models/README.md) (first start: Wei & Griffin (1998) J Sound Vib 212:855, 42.9 kN/m, 721 N s/m); shear ASSUMED; normal k1 here x1.4, the backrest's: Liang & Chiang 2008 Table 5 kv2 with a vertical or inclined backrest (*3, 212275 N/m) over kv2 without (*2, 151625 N/m), the `scale` of models/fits/occupant-joint.yaml
     # normal: standard-linear-solid chain with a slip damper in `series` (see models/tools/occupant.py); series damping (the slip damper's small-amplitude slope) FITTED jointly (models/fits/occupant-joint.yaml); series stiffness and slip_force FITTED by the softening search against Fairley & Griffin (1989) (models/README.md)
-    # pitch: buttock pressure distribution (Winkler patch k L^2/12), FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, fitted before the softening search and the feet's law; models/README.md)
-    normal: { stiffness: 179713, damping: 2238.08, series: { stiffness: 20000, damping: 9505.42, slip_force: 110 } }
+    # pitch: buttock pressure distribution (Winkler patch k L^2/12), FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, refitted for issue 23 with the softening search's values, the feet's law and the backrest's buttock ratio in place; models/README.md)
+    normal: { stiffness: 148459, damping: 1819.47, series: { stiffness: 20000, damping: 10200.1, slip_force: 110 } }
     shear:  { stiffness: 20000, damping: 400 }
-    pitch:  { stiffness: 1692.22, damping: 37.6655 }
+    pitch:  { stiffness: 737.37, damping: 499.646 }
     unilateral: true
   - name: thigh
     a: { link: thighs, point: [0.23221, 0.0, -0.09000] }
     b: { support: seat_pan }
-    # normal k1, c1: FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, fitted before the softening search and the feet's law; models/README.md); shear ASSUMED
+    # normal k1, c1: FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, refitted for issue 23 with the softening search's values, the feet's law and the backrest's buttock ratio in place; models/README.md); shear ASSUMED
     # normal: standard-linear-solid chain with a slip damper in `series` (see models/tools/occupant.py); series damping (the slip damper's small-amplitude slope) FITTED jointly (models/fits/occupant-joint.yaml); series stiffness and slip_force FITTED by the softening search against Fairley & Griffin (1989) (models/README.md)
-    normal: { stiffness: 40196.8, damping: 2951.32, series: { stiffness: 20000, damping: 9505.42, slip_force: 110 } }
+    normal: { stiffness: 40862.3, damping: 3800.28, series: { stiffness: 20000, damping: 10200.1, slip_force: 110 } }
     shear:  { stiffness: 10000, damping: 200 }
     unilateral: true
   - name: feet
@@ -69,24 +70,24 @@ couplings:
     b: { support: floor }
     # ASSUMED (upper end of the soft-tissue range; _K1_FEET below)
     # normal: the buttock's standard-linear-solid law scaled to the feet (ks/k1, cs/ks as the ischial contact's, slip force in proportion to k1; ASSUMED, see models/tools/occupant.py)
-    normal: { stiffness: 100000, damping: 1000, series: { stiffness: 15580.4, damping: 7404.93, slip_force: 85.6924 } }
+    normal: { stiffness: 100000, damping: 1000, series: { stiffness: 18860.4, damping: 9618.9, slip_force: 103.732 } }
     shear:  { stiffness: 50000, damping: 500 }
     unilateral: true
   - name: lumbar_back
     a: { link: abdomen, point: [-0.11000, 0.0, 0.10775] }
     b: { support: backrest }
-    # normal stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, fitted before the softening search and the feet's law; models/README.md) (tied to thoracic_back); damping and shear ASSUMED
-    # shear: back tissue in series with a viscous slip interface (no static share); its damping FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, fitted before the softening search and the feet's law; models/README.md) (at the lower bound: the fit wants no vertical force through a vertical backrest)
-    normal: { stiffness: 3723.08, damping: 400 }
-    shear:  { stiffness: 5000, damping: 100, series: { stiffness: 0, damping: 20.0005 } }
+    # normal stiffness FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, refitted for issue 23 with the softening search's values, the feet's law and the backrest's buttock ratio in place; models/README.md) (tied to thoracic_back); damping and shear ASSUMED
+    # shear: back tissue in series with a viscous slip interface (no static share); its damping FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources in that file; the values in models/fits/occupant-joint.fitted.csv, refitted for issue 23 with the softening search's values, the feet's law and the backrest's buttock ratio in place; models/README.md) (at the lower bound: the fit wants no vertical force through a vertical backrest)
+    normal: { stiffness: 4557.7, damping: 400 }
+    shear:  { stiffness: 5000, damping: 100, series: { stiffness: 0, damping: 21.2215 } }
     unilateral: true
   - name: thoracic_back
     a: { link: thorax, point: [-0.11000, 0.0, 0.08535] }
     b: { support: backrest }
     # as lumbar_back (tied)
     # shear: as lumbar_back (tied)
-    normal: { stiffness: 3723.08, damping: 400 }
-    shear:  { stiffness: 5000, damping: 100, series: { stiffness: 0, damping: 20.0005 } }
+    normal: { stiffness: 4557.7, damping: 400 }
+    shear:  { stiffness: 5000, damping: 100, series: { stiffness: 0, damping: 21.2215 } }
     unilateral: true
   - name: hands_lap
     a: { link: forearms, point: [0.00000, 0.0, -0.33700] }

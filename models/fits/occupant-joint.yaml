@@ -73,17 +73,21 @@ shared:
 # The cost: weight x (relative rms of |H| over the dataset's points in 0.5-20 Hz)^2, plus range x (relative rms
 # of |H| outside [lower, upper])^2. AM datasets with body_mass_kg are compared with the model mass-scaled.
 # Fitted: the seat-to-head transmissibility of the erect posture (Boileau et al.) and the apparent masses of the
-# normal posture with and without a vertical backrest (Wang et al.), plus the static apparent mass everywhere.
+# normal posture without a backrest, with a vertical one and with one inclined 12 deg (Wang et al., BIF added by
+# issue 23), plus the static apparent mass everywhere. The static terms weigh 0.2 (ours): at weight 1 the fit
+# takes the static apparent mass from +4 % to about +1 % (its acceptance is +-5 %) at the price of the
+# transmissibility's in-range share (94 % -> 88 %, under the 90 % its check asks) and of the Fairley & Griffin
+# 1-DoF f0 (5.8 -> 6.0 Hz); both runs are in models/README.md ("The backrest").
 terms:
   - {posture: erect-no-backrest, dataset: ../../data/biodynamics/curves/boileau-wu-rakheja-1998-idealised-stht.csv, weight: 1, range: 1}
   - {posture: normal-no-backrest, dataset: ../../data/biodynamics/curves/wang-rakheja-boileau-2004-nvf-am.csv, weight: 1}
   - {posture: normal-backrest-vertical, dataset: ../../data/biodynamics/curves/wang-rakheja-boileau-2004-bvf-am.csv, weight: 1}
   - {posture: normal-backrest-12, dataset: ../../data/biodynamics/curves/wang-rakheja-boileau-2004-bif-am.csv, weight: 1}
-  - {posture: erect-no-backrest, target: am_static, weight: 1}
-  - {posture: normal-no-backrest, target: am_static, weight: 1}
-  - {posture: normal-backrest-vertical, target: am_static, weight: 1}
-  - {posture: normal-backrest-12, target: am_static, weight: 1}
-  - {posture: normal-backrest-20, target: am_static, weight: 1}
+  - {posture: erect-no-backrest, target: am_static, weight: 0.2}
+  - {posture: normal-no-backrest, target: am_static, weight: 0.2}
+  - {posture: normal-backrest-vertical, target: am_static, weight: 0.2}
+  - {posture: normal-backrest-12, target: am_static, weight: 0.2}
+  - {posture: normal-backrest-20, target: am_static, weight: 0.2}
 
 # Evaluated before and after, never in the cost: the apparent mass of the erect posture (Boileau et al.), a
 # posture whose apparent mass was never fitted, and the Fairley & Griffin 1-DoF shape.

@@ -212,8 +212,8 @@ def fitted_values(path):
 
 F = fitted_values("models/fits/occupant-joint.fitted.csv")
 JOINT_FIT = ("FITTED jointly by `seatdyn fit --spec models/fits/occupant-joint.yaml` (bounds and their sources "
-             "in that file; the values in models/fits/occupant-joint.fitted.csv, fitted before the softening search "
-             "and the feet's law; models/README.md)")
+             "in that file; the values in models/fits/occupant-joint.fitted.csv, refitted for issue 23 with the "
+             "softening search's values, the feet's law and the backrest's buttock ratio in place; models/README.md)")
 JOINTS = {
     "lumbar_axial": (F["joints.lumbar_axial.stiffness"], 1.2e3, "stiffness " + JOINT_FIT + "; damping ASSUMED"),
     "lumbar":       (F["joints.lumbar.stiffness;joints.thoracic.stiffness"], 40.0, "stiffness " + JOINT_FIT + " (tied to thoracic; above the trunk's gravity stiffness m g l ~ 100 N m/rad); damping ASSUMED"),
@@ -474,8 +474,9 @@ def posture(name, p, seg, g, s_l, urdf_rel, viscera_mass):
     L.append("# Springs fitted jointly (models/fits/occupant-joint.yaml) against")
     L.append("#   dataset:data/biodynamics/curves/boileau-wu-rakheja-1998-idealised-stht.csv (erect-no-backrest),")
     L.append("#   dataset:data/biodynamics/curves/wang-rakheja-boileau-2004-nvf-am.csv (normal-no-backrest),")
-    L.append("#   dataset:data/biodynamics/curves/wang-rakheja-boileau-2004-bvf-am.csv (normal-backrest-vertical)")
-    L.append("#   and the static apparent mass of four postures; Boileau et al.'s apparent mass and the Fairley & Griffin")
+    L.append("#   dataset:data/biodynamics/curves/wang-rakheja-boileau-2004-bvf-am.csv (normal-backrest-vertical),")
+    L.append("#   dataset:data/biodynamics/curves/wang-rakheja-boileau-2004-bif-am.csv (normal-backrest-12)")
+    L.append("#   and the static apparent mass of five postures; Boileau et al.'s apparent mass and the Fairley & Griffin")
     L.append("#   1-DoF curve were held out (validation only).")
     L.append("schema: 1")
     L.append(f"name: {name}")
