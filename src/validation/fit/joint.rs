@@ -19,7 +19,7 @@ use serde::Serialize;
 use super::search::{self, start_points, IterationProgress, LogObjective};
 use super::spec::{FitSpec, ParamSpec, SpecLine, TermSource, TermSpec};
 use super::{fit_grid, EvaluationError, FitError, StartResult, Target, TargetKind};
-use crate::analysis::{frequency_response, linearise, Method};
+use crate::analysis::{linearise, FrfPlan, Method};
 use crate::mechanics::System;
 use crate::model::error::name_list;
 use crate::model::parameters::Parameter;
@@ -173,6 +173,8 @@ struct Plan {
     inputs: Vec<usize>,
     features: bool,
     one_dof: bool,
+    /// A target needs the features' whole grid (a peak or the 1-DoF fit); `am_static` alone needs 0.5 Hz.
+    whole_grid: bool,
 }
 
 /// A joint fit problem, loaded from a [`FitSpec`].
@@ -335,12 +337,21 @@ impl JointProblem {
         }
         let sys = System::new(model)?;
         let lin = linearise(&sys);
+        // One plan serves the features' grid and the datasets' frequencies. At a few dozen frequencies a
+        // complex solve each costs less than the modal decomposition (measured: the decomposition was half
+        // of the fit's time), so only a posture that needs the whole features grid decomposes.
+        let method = if plan.whole_grid { Method::Auto } else { Method::Direct };
+        let modal = FrfPlan::new(&lin, method)?;
         let features = if plan.features {
             let seat = sys
                 .model
                 .find_input(&InputId::SEAT_Z)
                 .ok_or(crate::validation::features::FeatureError::NoSeatInput)?;
-            let frf = frequency_response(&sys.model, &lin, &fit_grid(), &[seat], Method::Auto)?;
+            let mut grid = fit_grid();
+            if !plan.whole_grid {
+                grid.truncate(1); // the static apparent mass reads |AM| at the grid's first point
+            }
+            let frf = modal.evaluate(&sys.model, &lin, &grid, &[seat])?;
             Some(features_of(&sys.model, &lin, &frf, plan.one_dof)?)
         } else {
             None
@@ -348,13 +359,7 @@ impl JointProblem {
         let frf = if plan.inputs.is_empty() {
             None
         } else {
-            Some(frequency_response(
-                &sys.model,
-                &lin,
-                &plan.grid,
-                &plan.inputs,
-                Method::Auto,
-            )?)
+            Some(modal.evaluate(&sys.model, &lin, &plan.grid, &plan.inputs)?)
         };
         let mass = sys.model.total_mass();
         let mut out = Vec::new();
@@ -745,6 +750,7 @@ fn plans(models: &[Model], terms: &[Term], held_out: &[Term]) -> Result<Vec<Plan
             TermKind::Target(target) => {
                 plan.features = true;
                 plan.one_dof |= target.needs_1dof();
+                plan.whole_grid |= !matches!(target.kind, TargetKind::AmStatic);
             }
         }
     }
