@@ -10,9 +10,8 @@ use std::path::PathBuf;
 
 use divan::{black_box, Bencher};
 use seatdyn::batch::{Plan, Shard, Vary};
-use seatdyn::mechanics::System;
 use seatdyn::model::Model;
-use seatdyn::validation::sensitivity::{self, batch_checks, batch_grid};
+use seatdyn::validation::sensitivity::{self, batch_checks, batch_grid, Linearised};
 
 const VARIANTS: usize = 200;
 
@@ -42,7 +41,7 @@ fn setup() -> (Vec<Model>, Plan) {
 fn run_batch(bencher: Bencher, threads: usize) {
     let (models, plan) = setup();
     let freqs = batch_grid();
-    let check = |s: &[&System]| batch_checks(s, &freqs);
+    let check = |s: &[&Linearised]| batch_checks(s, &freqs);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()

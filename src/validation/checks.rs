@@ -11,7 +11,8 @@ use super::datasets::{
 };
 use super::targets::{OneDofTarget, TargetError, Targets};
 use crate::analysis::linear::eigen::C64;
-use crate::analysis::{frequency_response, linearise, Frf, FrfError, Method};
+use crate::analysis::linear::frf::check_frequencies;
+use crate::analysis::{linearise, Frf, FrfError, FrfPlan, LinearModel, Method};
 use crate::mechanics::System;
 use crate::model::{InputId, QuantityId};
 
@@ -104,10 +105,15 @@ pub struct OneDofFit {
 
 /// AM(f)/(m0 + m1) of the 1-DoF model with parameters (f0, ζ, r = m1/(m0 + m1)).
 fn one_dof(f: f64, f0: f64, zeta: f64, r: f64) -> C64 {
+    C64::new(1.0 - r, 0.0) + suspended(f, f0, zeta) * r
+}
+
+/// The suspended mass's AM(f)/m1 of the 1-DoF model: (1 + 2iζs)/(1 − s² + 2iζs), s = f/f0.
+fn suspended(f: f64, f0: f64, zeta: f64) -> C64 {
     let s = f / f0;
     let num = C64::new(1.0, 2.0 * zeta * s);
     let den = C64::new(1.0 - s * s, 2.0 * zeta * s);
-    C64::new(1.0 - r, 0.0) + num / den * r
+    num / den
 }
 
 /// The Fairley & Griffin (1989) 1-DoF model's apparent mass normalised by its value at 0.5 Hz, with the
@@ -144,15 +150,28 @@ pub fn fit_1dof(freqs: &[f64], data: &[C64]) -> OneDofFit {
         .step_by(stride)
         .map(|(f, d)| (*f, *d))
         .unzip();
-    let coarse = |p: [f64; 3]| fit_cost(&fs, &ds, p);
     let mut best = ([5.0, 0.5, 0.8], f64::INFINITY);
+    let mut shape = vec![C64::new(0.0, 0.0); fs.len()];
     for i in 1..=20 {
         for j in 1..=15 {
+            let (f0, zeta) = (i as f64, 0.1 * j as f64);
+            // The suspended mass's response does not depend on its share: one division per frequency
+            // serves the five shares (the same arithmetic as `fit_cost`, so the same costs).
+            for (h, &f) in shape.iter_mut().zip(&fs) {
+                *h = suspended(f, f0, zeta);
+            }
+            let h05 = suspended(0.5, f0, zeta);
             for k in 1..=5 {
-                let p = [i as f64, 0.1 * j as f64, 0.2 * k as f64];
-                let c = coarse(p);
+                let r = 0.2 * k as f64;
+                let mix = |h: C64| C64::new(1.0 - r, 0.0) + h * r;
+                let norm = mix(h05);
+                let c: f64 = shape
+                    .iter()
+                    .zip(&ds)
+                    .map(|(&h, d)| (mix(h) / norm - d).norm_sqr())
+                    .sum();
                 if c < best.1 {
-                    best = (p, c);
+                    best = ([f0, zeta, r], c);
                 }
             }
         }
@@ -265,7 +284,26 @@ pub fn posture_response(sys: &System) -> PostureResponse {
 /// inputs `inputs` (the checks need `seat:z`; batches compute only that).
 pub fn posture_response_on(sys: &System, freqs: &[f64], inputs: &[usize]) -> PostureResponse {
     let lin = linearise(sys);
-    let frf = frequency_response(&sys.model, &lin, freqs, inputs, Method::Auto).map_err(NoResponse);
+    let plan = FrfPlan::new(&lin, Method::Auto);
+    posture_response_of(sys, &lin, plan.as_ref(), freqs, inputs)
+}
+
+/// The same from the linear model and FRF plan of `sys` already made (a batch variant makes them once
+/// for its stability check and its checks).
+pub fn posture_response_of(
+    sys: &System,
+    lin: &LinearModel,
+    plan: Result<&FrfPlan, &FrfError>,
+    freqs: &[f64],
+    inputs: &[usize],
+) -> PostureResponse {
+    let frf = plan
+        .map_err(Clone::clone)
+        .and_then(|p| {
+            check_frequencies(freqs)?;
+            p.evaluate(&sys.model, lin, freqs, inputs)
+        })
+        .map_err(NoResponse);
     let static_seat_pan_kg = sys
         .model
         .find_support("seat_pan")

@@ -11,7 +11,10 @@ use std::collections::HashMap;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::checks::{cross_posture_checks, posture_checks, posture_response_on, CheckResult};
+use super::checks::{cross_posture_checks, posture_checks, posture_response_of, CheckResult};
+use crate::analysis::linear::eigen::decompose;
+use crate::analysis::linear::stability::{check_decomposed, Unstable};
+use crate::analysis::{linearise, FrfError, FrfPlan, LinearModel, Method};
 use crate::batch::{Plan, Shard, Vary};
 use crate::mechanics::System;
 use crate::model::parameters::{self, Parameter};
@@ -130,12 +133,37 @@ pub struct VariantResult {
     pub error: Option<String>,
 }
 
+/// A variant's posture at its equilibrium, linearised once: what its stability check and its checks
+/// both read (one linearisation and one eigen-decomposition per posture and variant).
+pub struct Linearised {
+    /// The system.
+    pub sys: System,
+    /// Its linear model.
+    pub lin: LinearModel,
+    /// Its FRF plan (modal when well conditioned), or why there is none.
+    pub plan: Result<FrfPlan, FrfError>,
+}
+
+impl Linearised {
+    /// Linearises `sys` and decomposes it once; an error when it grows away from its equilibrium.
+    pub fn new(sys: System) -> Result<Linearised, Unstable> {
+        let lin = linearise(&sys);
+        let eig = decompose(&lin);
+        check_decomposed(&sys.model, &lin, eig.as_ref())?;
+        let plan = FrfPlan::decomposed(&lin, Method::Auto, eig);
+        Ok(Linearised { sys, lin, plan })
+    }
+}
+
+/// The checks a batch judges each variant by, given its postures.
+pub type BatchCheck<'a> = dyn Fn(&[&Linearised]) -> Vec<CheckResult> + Sync + 'a;
+
 /// Evaluates the checks of `check` for every variant of `shard`, in parallel.
 pub fn run(
     models: &[Model],
     plan: &Plan,
     shard: Shard,
-    check: &(dyn Fn(&[&System]) -> Vec<CheckResult> + Sync),
+    check: &BatchCheck<'_>,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<VariantResult>, VaryError> {
     check_matches(models, &plan.vary)?;
@@ -159,7 +187,7 @@ fn one_variant(
     resolved: &[Vec<(Parameter, f64, f64)>],
     seed: u64,
     variant: usize,
-    check: &(dyn Fn(&[&System]) -> Vec<CheckResult> + Sync),
+    check: &BatchCheck<'_>,
 ) -> VariantResult {
     let mut parameters = Vec::new();
     let mut systems = Vec::with_capacity(models.len());
@@ -174,11 +202,8 @@ fn one_variant(
         match System::new(m) {
             // A variant that grows away from its equilibrium has no FRF to judge: it is reported as not
             // evaluated, as one without an equilibrium is.
-            Ok(s) => match crate::analysis::linear::stability::check_stability(
-                &s.model,
-                &crate::analysis::linearise(&s),
-            ) {
-                Ok(()) => systems.push(s),
+            Ok(s) => match Linearised::new(s) {
+                Ok(l) => systems.push(l),
                 Err(e) => {
                     error = Some(format!(
                         "{}: statically unstable (e-folding time {:.3} s)",
@@ -441,13 +466,19 @@ pub fn batch_grid() -> Vec<f64> {
 }
 
 /// The checks of `seatdyn validate` on `freqs` (input `seat:z` only): what each variant is judged by.
-pub fn batch_checks(systems: &[&System], freqs: &[f64]) -> Vec<CheckResult> {
+pub fn batch_checks(systems: &[&Linearised], freqs: &[f64]) -> Vec<CheckResult> {
     let mut out: Vec<CheckResult> = systems
         .iter()
-        .flat_map(|sys| {
+        .flat_map(|l| {
             // Only `seat:z` (the checks' input): a posture without it gets the checks' own "no input" rows.
-            let inputs: Vec<usize> = sys.model.find_input(&InputId::SEAT_Z).into_iter().collect();
-            posture_checks(&posture_response_on(sys, freqs, &inputs))
+            let inputs: Vec<usize> = l.sys.model.find_input(&InputId::SEAT_Z).into_iter().collect();
+            posture_checks(&posture_response_of(
+                &l.sys,
+                &l.lin,
+                l.plan.as_ref(),
+                freqs,
+                &inputs,
+            ))
         })
         .collect();
     let cross = cross_posture_checks(&out);

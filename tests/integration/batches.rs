@@ -4,11 +4,10 @@
 use std::path::{Path, PathBuf};
 
 use seatdyn::batch::{Plan, Shard, Vary};
-use seatdyn::mechanics::System;
 use seatdyn::model::Model;
 use seatdyn::output::variants;
 use seatdyn::validation::sensitivity::{
-    self, batch_checks, batch_grid, factor, pearson, percentile,
+    self, batch_checks, batch_grid, factor, pearson, percentile, Linearised,
 };
 
 use crate::common::{model, read, EXAMPLE};
@@ -24,7 +23,7 @@ fn plan(variants: usize, vary: &[&str]) -> Plan {
 
 fn run(models: &[Model], plan: &Plan, shard: Shard) -> Vec<sensitivity::VariantResult> {
     let freqs = batch_grid();
-    let check = |s: &[&System]| batch_checks(s, &freqs);
+    let check = |s: &[&Linearised]| batch_checks(s, &freqs);
     sensitivity::run(models, plan, shard, &check, &|| {}).unwrap()
 }
 

@@ -191,6 +191,17 @@ impl FrfPlan {
         } else {
             decompose(lin)
         };
+        FrfPlan::decomposed(lin, method, eig)
+    }
+
+    /// [`FrfPlan::new`] with the decomposition already made (`eigen::decompose(lin)`, or None), so that
+    /// a caller that also checks stability decomposes once.
+    pub fn decomposed(
+        lin: &LinearModel,
+        method: Method,
+        eig: Option<StateEigen>,
+    ) -> Result<FrfPlan, FrfError> {
+        let eig = eig.filter(|_| method != Method::Direct);
         // Modal superposition over the state of `eigen::state_matrix` ([δq; δq̇_a], reduced when series
         // nodes are massless) with its force map B; an unsymmetric M (acceleration feedback of a
         // controller) has no B and is solved directly, which is exact too.
@@ -316,7 +327,8 @@ pub fn frequency_response(
     FrfPlan::new(lin, method)?.evaluate(model, lin, frequencies_hz, inputs)
 }
 
-fn check_frequencies(frequencies_hz: &[f64]) -> Result<(), FrfError> {
+/// Every frequency finite and positive.
+pub(crate) fn check_frequencies(frequencies_hz: &[f64]) -> Result<(), FrfError> {
     match frequencies_hz
         .iter()
         .find(|f| !(f.is_finite() && **f > 0.0))

@@ -3,7 +3,7 @@
 //! trunk balanced on too soft a spine is an inverted pendulum) grows away from it, so its FRFs and modes
 //! describe nothing that can be measured.
 
-use crate::analysis::linear::eigen::decompose;
+use crate::analysis::linear::eigen::{decompose, StateEigen};
 use crate::analysis::linear::linearisation::LinearModel;
 use crate::model::Model;
 
@@ -30,7 +30,17 @@ pub struct Unstable {
 /// Checks that no eigenvalue of `lin` has a positive real part. A model whose eigenvalues cannot be
 /// computed (singular mass matrix) is left to the analyses, which report that themselves.
 pub fn check_stability(model: &Model, lin: &LinearModel) -> Result<(), Unstable> {
-    let Some(e) = decompose(lin) else {
+    check_decomposed(model, lin, decompose(lin).as_ref())
+}
+
+/// [`check_stability`] on a decomposition already made (`decompose(lin)`), so that a caller that also
+/// needs the modes (a batch variant's FRF plan) decomposes once.
+pub fn check_decomposed(
+    model: &Model,
+    lin: &LinearModel,
+    eig: Option<&StateEigen>,
+) -> Result<(), Unstable> {
+    let Some(e) = eig else {
         return Ok(());
     };
     let scale = e.lambda.iter().map(|l| l.norm()).fold(0.0, f64::max);
