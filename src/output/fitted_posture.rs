@@ -499,7 +499,10 @@ pub fn joint_provenance(
         let (v0, v) = (report.initial[j], report.values[j]);
         if let Some(sc) = jp.spec.scale.as_ref().filter(|_| jp.scaled.contains(&p)) {
             let here = v * sc.factor;
-            scope.push_str(&format!("; here x{} = {here:.6e} ({})", sc.factor, sc.source));
+            scope.push_str(&format!(
+                "; here x{} = {here:.6e} ({})",
+                sc.factor, sc.source
+            ));
         }
         h.push(format!(
             "  {} [{:e}, {:e}] ({}; {scope}): {v0:e} -> {v:.6e}{}",

@@ -471,7 +471,12 @@ pub fn batch_checks(systems: &[&Linearised], freqs: &[f64]) -> Vec<CheckResult> 
         .iter()
         .flat_map(|l| {
             // Only `seat:z` (the checks' input): a posture without it gets the checks' own "no input" rows.
-            let inputs: Vec<usize> = l.sys.model.find_input(&InputId::SEAT_Z).into_iter().collect();
+            let inputs: Vec<usize> = l
+                .sys
+                .model
+                .find_input(&InputId::SEAT_Z)
+                .into_iter()
+                .collect();
             posture_checks(&posture_response_of(
                 &l.sys,
                 &l.lin,

@@ -574,10 +574,22 @@ mod joint {
         // the spec states the ratio, so one value fits both and each posture gets its own.
         let dir = tempfile::tempdir().unwrap();
         let d = dir.path();
-        let truth = scaled_postures(d, ("truth-a.yaml", "truth-b.yaml"), (ISCHIAL_K, 1.4), ISCHIAL_C, 1.5e3);
+        let truth = scaled_postures(
+            d,
+            ("truth-a.yaml", "truth-b.yaml"),
+            (ISCHIAL_K, 1.4),
+            ISCHIAL_C,
+            1.5e3,
+        );
         dataset_from(d, &truth[0], "a-am", "AM_seat_pan_z", false);
         dataset_from(d, &truth[1], "b-am", "AM_seat_pan_z", false);
-        scaled_postures(d, ("a.yaml", "b.yaml"), (2.0 * ISCHIAL_K, 1.4), ISCHIAL_C, 1.5e3);
+        scaled_postures(
+            d,
+            ("a.yaml", "b.yaml"),
+            (2.0 * ISCHIAL_K, 1.4),
+            ISCHIAL_C,
+            1.5e3,
+        );
         let spec = write(
             d,
             "spec.yaml",
@@ -595,20 +607,34 @@ mod joint {
         let problem = problem(&spec);
         assert_eq!(problem.initial_values(), [2.0 * ISCHIAL_K]);
         let report = fit_joint(&problem, None).unwrap();
-        assert!((report.values[0] / ISCHIAL_K - 1.0).abs() < 1e-4, "{:?}", report.values);
+        assert!(
+            (report.values[0] / ISCHIAL_K - 1.0).abs() < 1e-4,
+            "{:?}",
+            report.values
+        );
         assert!(report.after.cost < 1e-10, "{}", report.after.cost);
         std::fs::create_dir_all(d.join("out")).unwrap();
         let written = write_joint_fitted(&problem, &report, "seatdyn fit --spec (test)").unwrap();
         let k = |p: &Path| {
             let m = model(p);
-            Parameter::find(&m, "couplings.ischial.normal.stiffness").unwrap().get(&m)
+            Parameter::find(&m, "couplings.ischial.normal.stiffness")
+                .unwrap()
+                .get(&m)
         };
         assert_eq!(k(&written[0]), report.values[0]);
         assert_eq!(k(&written[1]), report.values[0] * 1.4);
-        assert!(read(&written[1]).contains("here x1.4"), "{}", read(&written[1]));
+        assert!(
+            read(&written[1]).contains("here x1.4"),
+            "{}",
+            read(&written[1])
+        );
         // A scale on a posture the parameter does not reach, or a factor that is no ratio, is refused.
         for (from, to, expect) in [
-            ("postures: [example-variant]", "postures: [example-varient]", "unknown posture"),
+            (
+                "postures: [example-variant]",
+                "postures: [example-varient]",
+                "unknown posture",
+            ),
             ("factor: 1.4", "factor: 0", "finite and > 0"),
         ] {
             let bad = write(d, "bad.yaml", &read(&spec).replace(from, to));
@@ -617,7 +643,10 @@ mod joint {
                 Ok(Err(e)) => e.to_string(),
                 Err(e) => e.to_string(),
             };
-            assert!(err.contains("bad.yaml:") && err.contains(expect), "{to}: {err}");
+            assert!(
+                err.contains("bad.yaml:") && err.contains(expect),
+                "{to}: {err}"
+            );
         }
     }
 

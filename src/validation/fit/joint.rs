@@ -340,7 +340,11 @@ impl JointProblem {
         // One plan serves the features' grid and the datasets' frequencies. At a few dozen frequencies a
         // complex solve each costs less than the modal decomposition (measured: the decomposition was half
         // of the fit's time), so only a posture that needs the whole features grid decomposes.
-        let method = if plan.whole_grid { Method::Auto } else { Method::Direct };
+        let method = if plan.whole_grid {
+            Method::Auto
+        } else {
+            Method::Direct
+        };
         let modal = FrfPlan::new(&lin, method)?;
         let features = if plan.features {
             let seat = sys

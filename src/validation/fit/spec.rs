@@ -346,16 +346,22 @@ fn param(p: &RawParam, at: SpecLine, specific: bool) -> Result<ParamSpec, LoadEr
     })
 }
 
-const SCALE_HINT: &str = "scale: {factor: 1.4, postures: [NAME, ...], source: \"the reference of the ratio\"} \
+const SCALE_HINT: &str =
+    "scale: {factor: 1.4, postures: [NAME, ...], source: \"the reference of the ratio\"} \
     on a shared parameter: in those postures the value set is the fitted one times the factor";
 
 fn scale(sc: &RawScale, path: &str, specific: bool, at: &SpecLine) -> Result<ScaleSpec, LoadError> {
     let fail = |why: String| Err(at.error(format!("`{path}`: {why}"), SCALE_HINT));
     if specific {
-        return fail("`scale` applies to a shared parameter (a specific one has one posture)".into());
+        return fail(
+            "`scale` applies to a shared parameter (a specific one has one posture)".into(),
+        );
     }
     if !(sc.factor.is_finite() && sc.factor > 0.0) {
-        return fail(format!("the scale factor must be finite and > 0 (got {})", sc.factor));
+        return fail(format!(
+            "the scale factor must be finite and > 0 (got {})",
+            sc.factor
+        ));
     }
     if sc.postures.is_empty() || sc.postures.iter().any(|s| s.trim().is_empty()) {
         return fail("`scale.postures` names no posture".into());
