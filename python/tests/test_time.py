@@ -50,9 +50,11 @@ def test_simulate_options_and_errors():
 
 
 def test_monitor_findings_are_warnings(cli):
-    # 1.1 g at 2 Hz throws the occupant off the seat: the CLI warns of the flight on stderr, Python
-    # issues the same message as a SeatdynWarning.
-    path, spec = "postures/normal-no-backrest.yaml", "seat:z=sine(freq=2,accel=11)"
+    # 1.1 g at 2 Hz throws the body off the seat: the CLI warns of the flight on stderr, Python issues
+    # the same message as a SeatdynWarning. The example body: the occupant's tissue chains (a massless node
+    # with a bounded slip damper) find no implicit step at its lift-off from this preload (the integrator's
+    # known limit, docs/model-format.md), so that run ends in an error, which the CLI and Python share too.
+    path, spec = "postures/example-upright.yaml", "seat:z=sine(freq=2,accel=11)"
     stderr = cli("simulate", path, "--excitation", spec, "--duration", 1.2).stderr
     expected = [l[len("warning: "):] for l in stderr.splitlines() if l.startswith("warning: ")]
     assert any("lost contact" in w for w in expected), stderr

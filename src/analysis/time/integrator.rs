@@ -65,7 +65,7 @@ pub enum SimulationError {
     #[error("bad simulation options: {0}")]
     Options(String),
     /// Newton did not converge in a step.
-    #[error("Newton iterations did not converge at t = {t:.6} s (residual {residual:.3e} N); try a smaller --dt")]
+    #[error("Newton iterations did not converge at t = {t:.6} s (residual {residual:.3e} N), also in steps down to 1/256 of --dt\n  hint: a contact that lifts off while its `series` chain holds more than its slip force has no implicit step at any --dt (docs/model-format.md, \"Unilateral contacts in the time domain\"); otherwise try a smaller --dt")]
     NotConverged {
         /// Time of the failed step (s).
         t: f64,
