@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 rust_out=$(cargo bench --bench exposure 2>/dev/null | tee /dev/stderr)
 # divan prints: name | fastest | slowest | median | mean | samples | iters; take the median column.
-rust_median=$(echo "$rust_out" | grep weighting_and_metrics | awk -F'│' '{print $3}' | xargs)
+rust_median=$(echo "$rust_out" | grep weighting_and_metrics_1h | awk -F'│' '{print $3}' | xargs)
 py_out=$(python3 benches/peers/exposure_scipy.py data/iso8041/parameters.csv)
 echo "scipy: $py_out"
 python3 - "$rust_median" "$py_out" <<'PY'

@@ -6,8 +6,8 @@ use std::str::FromStr;
 
 use super::comfort::{comfort_label, vector_sum_rms, vector_sum_vdv};
 use super::daily::DailyAssessment;
-use super::filter::WeightingFilter;
-use super::metrics::{MetricsAccumulator, SignalMetrics};
+use super::meter::{WeightedMeter, BLOCK};
+use super::metrics::SignalMetrics;
 use super::record::{RecordError, RecordReader};
 use super::seat::seat_from_rms;
 use super::third_octave::{BandLevel, ThirdOctaveAnalyser};
@@ -297,12 +297,12 @@ pub fn evaluate_reader(
             hint: format!("a weighting needs twice the top of its frequency range ({} Hz here; docs/iso2631.md gives the accuracy at each rate); check the time_s column's unit (seconds)", min_rate / 2.0),
         });
     }
-    let mut channels: Vec<(WeightingFilter, MetricsAccumulator)> = request
+    let mut channels: Vec<WeightedMeter> = request
         .signals
         .iter()
         .map(|s| s.weighting)
         .chain(request.seat.iter().flat_map(|s| [s.weighting, s.weighting]))
-        .map(|w| (WeightingFilter::new(w, fs), MetricsAccumulator::new(fs)))
+        .map(|w| WeightedMeter::new(w, fs))
         .collect();
     let mut bands: Vec<ThirdOctaveAnalyser> = if request.third_octave {
         request
@@ -313,15 +313,8 @@ pub fn evaluate_reader(
     } else {
         vec![]
     };
-    while let Some(row) = reader.next_row()? {
-        for ((filter, metrics), &x) in channels.iter_mut().zip(&row[1..]) {
-            metrics.push(filter.process(x));
-        }
-        for (analyser, &x) in bands.iter_mut().zip(&row[1..]) {
-            analyser.push(x);
-        }
-    }
-    let metrics: Vec<SignalMetrics> = channels.iter().map(|(_, m)| m.metrics()).collect();
+    weigh_rows(reader, &mut channels, &mut bands)?;
+    let metrics: Vec<SignalMetrics> = channels.iter().map(WeightedMeter::metrics).collect();
     if let Some((i, _)) = metrics
         .iter()
         .enumerate()
@@ -353,6 +346,38 @@ pub fn evaluate_reader(
         &metrics,
         (!bands.is_empty()).then(|| bands.iter().map(|b| b.levels()).collect()),
     ))
+}
+
+/// Feeds every remaining row of `reader` to the channels' meters (column i + 1 to meter i) and the
+/// unweighted signals to `bands`. The rows' samples are gathered per channel in one flat buffer
+/// (channel-major, [`BLOCK`] each) and weighed a block at a time.
+fn weigh_rows(
+    reader: &mut RecordReader,
+    channels: &mut [WeightedMeter],
+    bands: &mut [ThirdOctaveAnalyser],
+) -> Result<(), RecordError> {
+    let mut buffer = vec![0.0; channels.len() * BLOCK];
+    let flush = |channels: &mut [WeightedMeter], buffer: &[f64], filled: usize| {
+        for (meter, column) in channels.iter_mut().zip(buffer.chunks(BLOCK)) {
+            meter.push_slice(&column[..filled]);
+        }
+    };
+    let mut filled = 0;
+    while let Some(row) = reader.next_row()? {
+        for (column, &x) in buffer.chunks_mut(BLOCK).zip(&row[1..]) {
+            column[filled] = x;
+        }
+        for (analyser, &x) in bands.iter_mut().zip(&row[1..]) {
+            analyser.push(x);
+        }
+        filled += 1;
+        if filled == BLOCK {
+            flush(channels, &buffer, filled);
+            filled = 0;
+        }
+    }
+    flush(channels, &buffer, filled);
+    Ok(())
 }
 
 fn report(

@@ -21,6 +21,8 @@ pub struct WeightingFilter {
     delay: usize,
     delay_line: [f64; MAX_DELAY],
     delay_pos: usize,
+    /// Whether the last section is that first-order all pass (run without its zero coefficients).
+    allpass: bool,
 }
 
 /// The longest compensating delay, samples.
@@ -46,6 +48,7 @@ impl WeightingFilter {
             delay: 0,
             delay_line: [0.0; MAX_DELAY],
             delay_pos: 0,
+            allpass: false,
         };
         // The matched numerators make the output lead the analytic weighting by D ≈ 0.5–1.5 samples. Delay it
         // back: k whole samples and a first-order Thiran all pass (|H| = 1 exactly, group delay d at low
@@ -59,6 +62,7 @@ impl WeightingFilter {
                 .sections
                 .push(Biquad::new([eta, 1.0, 0.0], [eta, 0.0]));
             filter.delay = k;
+            filter.allpass = true;
         }
         filter
     }
@@ -66,12 +70,59 @@ impl WeightingFilter {
     /// Filters one sample (m/s² in, weighted m/s² out).
     #[inline]
     pub fn process(&mut self, x: f64) -> f64 {
-        let y = self.sections.iter_mut().fold(x, |y, s| s.process(y));
+        let y = self.process_undelayed(x);
+        self.delayed(y)
+    }
+
+    /// Filters a block of samples (m/s² in, weighted m/s² out, `output` as long as `input`): the same
+    /// arithmetic as [`WeightingFilter::process`] on each sample in turn, so the same output bit for bit,
+    /// with the sections' coefficients and states held in registers through the block instead of being
+    /// stored and reloaded between samples (which put a store-to-load round trip on every section's
+    /// recurrence).
+    pub fn process_block(&mut self, input: &[f64], output: &mut [f64]) {
+        assert_eq!(input.len(), output.len(), "one output per input sample");
+        let s = &mut self.sections;
+        match (s.len(), self.allpass) {
+            (1, false) => cascade::<1, false>(s, input, output),
+            (2, false) => cascade::<2, false>(s, input, output),
+            (3, false) => cascade::<3, false>(s, input, output),
+            (4, false) => cascade::<4, false>(s, input, output),
+            (2, true) => cascade::<2, true>(s, input, output),
+            (3, true) => cascade::<3, true>(s, input, output),
+            (4, true) => cascade::<4, true>(s, input, output),
+            (5, true) => cascade::<5, true>(s, input, output),
+            _ => {
+                for (y, &x) in output.iter_mut().zip(input) {
+                    *y = self.process_undelayed(x);
+                }
+            }
+        }
+        if self.delay > 0 {
+            output.iter_mut().for_each(|y| *y = self.delayed(*y));
+        }
+    }
+
+    /// The sections alone on one sample.
+    #[inline]
+    fn process_undelayed(&mut self, x: f64) -> f64 {
+        let n = self.sections.len();
+        let allpass = self.allpass;
+        (self.sections.iter_mut().enumerate())
+            .fold(x, |y, (k, s)| section(s, y, allpass && k + 1 == n))
+    }
+
+    /// The compensating delay: `y` in, the sample `delay` steps earlier out (a compare, not a `%`, wraps
+    /// the line: an integer division per sample was a tenth of the filter's time).
+    #[inline]
+    fn delayed(&mut self, y: f64) -> f64 {
         if self.delay == 0 {
             return y;
         }
         let out = std::mem::replace(&mut self.delay_line[self.delay_pos], y);
-        self.delay_pos = (self.delay_pos + 1) % self.delay;
+        self.delay_pos += 1;
+        if self.delay_pos == self.delay {
+            self.delay_pos = 0;
+        }
         out
     }
 
@@ -123,6 +174,33 @@ impl WeightingFilter {
         self.delay_line = [0.0; MAX_DELAY];
         self.delay_pos = 0;
     }
+}
+
+/// One sample through one section, the all pass without its zero coefficients.
+#[inline(always)]
+fn section(s: &mut Biquad, x: f64, allpass: bool) -> f64 {
+    if allpass {
+        s.process_first_order_allpass(x)
+    } else {
+        s.process(x)
+    }
+}
+
+/// The cascade of `N` sections (the last the all pass when `ALLPASS`) over a block, with both known at
+/// compile time so that the per-sample loop unrolls and the sections live in registers; each sample runs
+/// the sections in order, as [`WeightingFilter::process`] does.
+fn cascade<const N: usize, const ALLPASS: bool>(
+    sections: &mut [Biquad],
+    input: &[f64],
+    output: &mut [f64],
+) {
+    let mut local: [Biquad; N] = (&*sections)
+        .try_into()
+        .expect("the caller matched the section count");
+    for (y, &x) in output.iter_mut().zip(input) {
+        *y = (local.iter_mut().enumerate()).fold(x, |v, (k, s)| section(s, v, ALLPASS && k == N - 1));
+    }
+    sections.copy_from_slice(&local);
 }
 
 #[cfg(test)]
@@ -204,6 +282,36 @@ mod tests {
                         100.0 * m4,
                         p4
                     );
+                }
+            }
+        }
+    }
+
+    /// Blocks of any length give the per-sample filter's output bit for bit, for every weighting, both
+    /// designs and a rate where the compensating delay is one sample or more.
+    #[test]
+    fn blocks_filter_exactly_as_samples_do() {
+        let x: Vec<f64> = (0..5000)
+            .map(|i| ((i * 7919) % 1013) as f64 / 1013.0 - 0.5 + (i as f64 * 0.01).sin())
+            .collect();
+        for design in [DigitalDesign::Matched, DigitalDesign::Bilinear] {
+            for fs in [160.0, 1000.0, 5000.0] {
+                for w in ALL_WEIGHTINGS {
+                    let mut one = WeightingFilter::with_design(w, fs, design);
+                    let expected: Vec<f64> = x.iter().map(|&v| one.process(v)).collect();
+                    let mut block = WeightingFilter::with_design(w, fs, design);
+                    let mut got = vec![0.0; x.len()];
+                    let mut start = 0;
+                    for len in [1, 2, 3, 1000, 7, 4096].iter().cycle() {
+                        let end = (start + len).min(x.len());
+                        block.process_block(&x[start..end], &mut got[start..end]);
+                        start = end;
+                        if start == x.len() {
+                            break;
+                        }
+                    }
+                    let same = expected.iter().zip(&got).all(|(a, b)| a.to_bits() == b.to_bits());
+                    assert!(same, "{w} at {fs} Hz, {design:?}: blocks differ from samples");
                 }
             }
         }

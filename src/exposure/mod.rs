@@ -18,6 +18,7 @@ pub mod comfort;
 pub mod daily;
 pub mod evaluate;
 pub mod filter;
+pub mod meter;
 pub mod metrics;
 pub mod record;
 pub mod seat;
@@ -27,6 +28,7 @@ pub mod weighting;
 
 pub use evaluate::{evaluate_record, ExposureReport, ExposureRequest, SeatSpec, SignalSpec};
 pub use filter::WeightingFilter;
+pub use meter::WeightedMeter;
 pub use metrics::{MetricsAccumulator, SignalMetrics};
 pub use record::{RecordError, RecordReader};
 pub use seat::{seat_from_frf, seat_from_frf_bands, seat_from_rms};

@@ -82,6 +82,17 @@ impl Biquad {
         y
     }
 
+    /// Filters one sample through a first-order all pass, a section with b = [η, 1, 0] and a = [η, 0]:
+    /// [`Biquad::process`] without its products by one and by zero, which change at most the sign of a
+    /// zero state (three multiplications and two additions fewer per sample).
+    #[inline(always)]
+    pub fn process_first_order_allpass(&mut self, x: f64) -> f64 {
+        debug_assert!(self.b[1] == 1.0 && self.b[2] == 0.0 && self.a[1] == 0.0);
+        let y = self.b[0] * x + self.state[0];
+        self.state[0] = x - self.a[0] * y;
+        y
+    }
+
     /// H(e^{jθ}) at normalised angular frequency `theta` = 2πf/fs (rad/sample).
     pub fn response(&self, theta: f64) -> Complex<f64> {
         let z1 = Complex::from_polar(1.0, -theta);

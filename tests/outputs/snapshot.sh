@@ -24,3 +24,13 @@ for p in postures/vehicles/*.yaml; do
   run "ride-time-$n" ride "$p" --road iso8608:C --speed 20 --duration 5 --seed 1 --json "$OUT/ride-time-$n.json" -o "$OUT/ride-time-$n.csv"
 done
 run validate validate --dataset data/biodynamics/curves --report "$OUT/validation-report"
+# ISO 2631-1 evaluation of every simulated record: the first sensor's three directions and the second's z
+# with every weighting, a SEAT of the two, and the one-third-octave bands.
+for f in "$OUT"/sim-*.csv; do
+  n=$(basename "$f" .csv)
+  mapfile -t a < <(head -1 "$f" | tr ',' '\n' | grep '^a_')
+  [ "${#a[@]}" -ge 6 ] || continue
+  run "exposure-$n" exposure "$f" --signal "${a[0]}:Wd" --signal "${a[1]}:Wk" --signal "${a[2]}:We" \
+    --signal "${a[1]}:Wc" --signal "${a[4]}:Wj" --signal "${a[4]}:Wf" --signal "${a[4]}:Wb" \
+    --seat "${a[1]}/${a[4]}" --json "$OUT/exposure-$n.json" --third-octave "$OUT/exposure-$n-bands.csv"
+done
