@@ -232,32 +232,27 @@ impl FrfPlan {
             .iter()
             .map(|f| 2.0 * std::f64::consts::PI * f)
             .collect();
-        let ys: Vec<DMatrix<f64>> = match &self.modal {
-            Some(b) => inputs.iter().map(|&i| b.responses(&omegas, i)).collect(),
-            None => direct(lin, &self.split, &omegas, inputs, frequencies_hz)?,
-        };
         let quantities = quantities(model);
-        let (ns, nf) = (lin.sensors.nrows(), lin.f_q.nrows());
-        let mut values = Vec::with_capacity(inputs.len() * quantities.len() * omegas.len());
-        for (y, &i) in ys.iter().zip(inputs) {
-            let raw = self.assemble(y, i, &omegas, ns, nf);
-            for q in &quantities {
-                let nw = omegas.len();
-                let col = |k: usize| &raw.as_slice()[k * nw..(k + 1) * nw];
-                match q.kind {
-                    QuantityKind::Transmissibility { sensor, direction } => {
-                        values.extend_from_slice(col(3 * sensor + direction.index()))
-                    }
-                    QuantityKind::ApparentMass { support, direction } => {
-                        values.extend_from_slice(col(ns + 2 * support + direction.index()))
-                    }
-                    QuantityKind::Impedance { support, direction } => values.extend(
-                        col(ns + 2 * support + direction.index())
-                            .iter()
-                            .zip(&omegas)
-                            .map(|(a, w)| a * C64::new(0.0, *w)),
-                    ),
-                }
+        let nw = omegas.len();
+        let mut values = vec![C64::new(0.0, 0.0); inputs.len() * quantities.len() * nw];
+        // A chunk of frequencies at a time: the modal weights, their product and the assembled rows
+        // of a chunk are small and reused from the heap, where for all 2001 frequencies of a ride they
+        // were ~7 MB, returned to the kernel and faulted in again on every call (a third of a spectral
+        // ride's time). Every frequency's arithmetic is the chunk's row of the same products.
+        let chunks = nw.div_ceil(FREQUENCY_CHUNK).max(1);
+        let size = nw.div_ceil(chunks);
+        for start in (0..nw).step_by(size.max(1)) {
+            let range = start..(start + size).min(nw);
+            let w = &omegas[range.clone()];
+            let ys: Vec<DMatrix<f64>> = match &self.modal {
+                Some(b) => inputs.iter().map(|&i| b.responses(w, i)).collect(),
+                None => direct(lin, &self.split, w, inputs, &frequencies_hz[range.clone()])?,
+            };
+            for (k, (y, &i)) in ys.iter().zip(inputs).enumerate() {
+                let raw = self.assemble(y, i, w, lin.sensors.nrows(), lin.f_q.nrows());
+                let first = k * quantities.len() * nw;
+                let rows = &mut values[first..first + quantities.len() * nw];
+                fill_quantities(&raw, &quantities, w, lin.sensors.nrows(), rows, &range);
             }
         }
         Ok(Frf {
@@ -323,6 +318,41 @@ fn check_frequencies(frequencies_hz: &[f64]) -> Result<(), FrfError> {
     {
         Some(&f) => Err(FrfError::BadFrequency(f)),
         None => Ok(()),
+    }
+}
+
+/// Frequencies per chunk of [`FrfPlan::evaluate`] (a grid of up to this many is one chunk).
+const FREQUENCY_CHUNK: usize = 256;
+
+/// Writes each quantity's values at the chunk's frequencies `range` (angular frequencies `omegas`) from
+/// the chunk's sensor accelerations and support forces `raw` into `out` (quantity-major, each row as
+/// long as the whole grid).
+fn fill_quantities(
+    raw: &Raw,
+    quantities: &[Quantity],
+    omegas: &[f64],
+    ns: usize,
+    out: &mut [C64],
+    range: &std::ops::Range<usize>,
+) {
+    let (nw, total) = (omegas.len(), out.len() / quantities.len().max(1));
+    let col = |k: usize| &raw.as_slice()[k * nw..(k + 1) * nw];
+    for (q, row) in quantities.iter().zip(out.chunks_mut(total)) {
+        let dst = &mut row[range.clone()];
+        match q.kind {
+            QuantityKind::Transmissibility { sensor, direction } => {
+                dst.copy_from_slice(col(3 * sensor + direction.index()))
+            }
+            QuantityKind::ApparentMass { support, direction } => {
+                dst.copy_from_slice(col(ns + 2 * support + direction.index()))
+            }
+            QuantityKind::Impedance { support, direction } => {
+                let am = col(ns + 2 * support + direction.index());
+                for ((d, a), w) in dst.iter_mut().zip(am).zip(omegas) {
+                    *d = a * C64::new(0.0, *w);
+                }
+            }
+        }
     }
 }
 
