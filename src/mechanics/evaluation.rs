@@ -6,7 +6,7 @@ use nalgebra::Vector2;
 
 use super::system::System;
 use crate::model::kinematics::{Coordinates, FrameMotion};
-use crate::planar::Real;
+use crate::planar::{Real, Rot2};
 
 /// Prescribed input motion: displacement and velocity of every model input (seat frame; m, rad).
 #[derive(Debug, Clone, Copy)]
@@ -59,6 +59,26 @@ pub struct Evaluation<T: Real> {
     pub couplings: Vec<CouplingState<T>>,
     /// Actuator forces F (N, on `a` along b's z axis), in `model.actuators` order.
     pub actuator_forces: Vec<T>,
+    /// Every channel's displacement and velocity (x, z, pitch), in `model.channels` order.
+    pub channels: Vec<[[T; 3]; 2]>,
+    /// Every support frame as its channel moves it, in `model.supports` order.
+    pub supports: Vec<SupportMotion<T>>,
+}
+
+/// A support frame moved by its channel at one evaluation: each support's two rotations once per
+/// evaluation, not once per coupling end on it (two `sin_cos` each, a tenth of a time step's work).
+#[derive(Debug, Clone, Copy)]
+pub struct SupportMotion<T: Real> {
+    /// The channel's displacement (x, z in m, pitch in rad).
+    pub u: [T; 3],
+    /// The channel's velocity.
+    pub ud: [T; 3],
+    /// R(u_pitch), which turns the frame's rest offsets with the channel.
+    pub turn: Rot2<T>,
+    /// The frame's pitch: its rest pitch plus the channel's (rad).
+    pub theta: T,
+    /// R(theta).
+    pub rot: Rot2<T>,
 }
 
 /// Where a two-ended force element's ends are, seat frame: a's point and velocity, b's point, velocity,

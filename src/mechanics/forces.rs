@@ -9,7 +9,9 @@
 
 use nalgebra::Vector2;
 
-use super::evaluation::{CouplingState, Ends, Evaluation, ForceElement, InputMotion};
+use super::evaluation::{
+    CouplingState, Ends, Evaluation, ForceElement, InputMotion, SupportMotion,
+};
 use super::spring_law::elastic_force;
 use super::system::{ResolvedEnd, System};
 use crate::model::kinematics::{forward, partial, Coordinates, FrameMotion};
@@ -224,25 +226,20 @@ impl System {
             out.residual[s.dof] +=
                 elastic_force(model, &s.spring, c.q[s.dof] - T::cst(*rest)) + cd * c.qd[s.dof];
         }
-        let channels = self.channel_motion(inp);
+        self.support_motions(inp, &mut out.channels, &mut out.supports);
         for i in 0..model.couplings.len() {
-            let state = self.coupling(i, c, &channels, law, out);
+            let state = self.coupling(i, c, law, out);
             out.couplings.push(state);
         }
-        self.actuators(c, &channels, out);
+        self.actuators(c, out);
     }
 
     /// The force elements' (actuators') forces and their internal state equations, through
     /// [`ForceElement`].
-    fn actuators<T: Real>(
-        &self,
-        c: Coordinates<T>,
-        channels: &[[[T; 3]; 2]],
-        out: &mut Evaluation<T>,
-    ) {
+    fn actuators<T: Real>(&self, c: Coordinates<T>, out: &mut Evaluation<T>) {
         out.actuator_forces.clear();
         for act in &self.model.actuators {
-            let b = self.end_motion(act.b_end(), channels, &out.frames);
+            let b = self.end_motion(act.b_end(), &out.supports, &out.frames);
             let (body, point) = act.a_end();
             let (pa, va, _) = out.frames[body].point(point);
             let ends = Ends {
@@ -293,35 +290,51 @@ impl System {
         }
     }
 
-    /// Displacement (x, z, pitch) and velocity of every channel.
-    fn channel_motion<T: Real>(&self, inp: InputMotion<T>) -> Vec<[[T; 3]; 2]> {
-        let mut ch = vec![[[T::zero(); 3]; 2]; self.model.channels.len()];
+    /// Displacement (x, z, pitch) and velocity of every channel into `channels`, and every support
+    /// frame as its channel moves it into `supports` (both reused from evaluation to evaluation).
+    fn support_motions<T: Real>(
+        &self,
+        inp: InputMotion<T>,
+        channels: &mut Vec<[[T; 3]; 2]>,
+        supports: &mut Vec<SupportMotion<T>>,
+    ) {
+        channels.clear();
+        channels.resize(self.model.channels.len(), [[T::zero(); 3]; 2]);
         for (i, input) in self.model.inputs.iter().enumerate() {
-            ch[input.channel][0][input.direction.index()] = inp.u[i];
-            ch[input.channel][1][input.direction.index()] = inp.ud[i];
+            channels[input.channel][0][input.direction.index()] = inp.u[i];
+            channels[input.channel][1][input.direction.index()] = inp.ud[i];
         }
-        ch
+        supports.clear();
+        supports.extend(self.model.supports.iter().map(|s| {
+            let [u, ud] = channels[s.channel];
+            let theta = T::cst(s.frame.pitch) + u[2];
+            SupportMotion {
+                u,
+                ud,
+                turn: Rot2::new(u[2]),
+                theta,
+                rot: Rot2::new(theta),
+            }
+        }));
     }
 
     fn end_motion<T: Real>(
         &self,
         end: ResolvedEnd,
-        channels: &[[[T; 3]; 2]],
+        supports: &[SupportMotion<T>],
         frames: &[FrameMotion<T>],
     ) -> EndMotion<T> {
         match end {
             ResolvedEnd::Support { support, point } => {
-                let s = &self.model.supports[support];
-                let [u, ud] = channels[s.channel];
+                let (s, m) = (&self.model.supports[support], &supports[support]);
                 let rest = constant(s.frame.apply(point));
-                let rho = Rot2::new(u[2]).apply(rest);
-                let theta = T::cst(s.frame.pitch) + u[2];
+                let rho = m.turn.apply(rest);
                 EndMotion {
-                    p: rho + xz(u[0], u[1]),
-                    v: xz(ud[0], ud[1]) + perp(rho) * ud[2],
-                    theta,
-                    rot: Rot2::new(theta),
-                    omega: ud[2],
+                    p: rho + xz(m.u[0], m.u[1]),
+                    v: xz(m.ud[0], m.ud[1]) + perp(rho) * m.ud[2],
+                    theta: m.theta,
+                    rot: m.rot,
+                    omega: m.ud[2],
                 }
             }
             ResolvedEnd::Body { body, point } => {
@@ -341,14 +354,13 @@ impl System {
         &self,
         i: usize,
         c: Coordinates<T>,
-        channels: &[[[T; 3]; 2]],
         law: ContactLaw,
         out: &mut Evaluation<T>,
     ) -> CouplingState<T> {
         let spec = &self.model.couplings[i];
         let resolved = &self.couplings[i];
         let (pa, va, _) = out.frames[spec.a.body].point(spec.a.point);
-        let mut b = self.end_motion(resolved.end, channels, &out.frames);
+        let mut b = self.end_motion(resolved.end, &out.supports, &out.frames);
         if spec.b_pitch != 0.0 {
             // An inclined frame fixed on b's body: its axes turn with the body, offset by b_pitch.
             b.theta += T::cst(spec.b_pitch);
@@ -460,15 +472,16 @@ impl System {
         let zu = vec![0.0; u.len()];
         let mut frames = Vec::new();
         forward(&self.model, Coordinates { q, qd: &z, qdd: &z }, &mut frames);
-        let channels = self.channel_motion(InputMotion { u, ud: &zu });
+        let (mut channels, mut moved) = (Vec::new(), Vec::new());
+        self.support_motions(InputMotion { u, ud: &zu }, &mut channels, &mut moved);
         let supports = self
             .model
             .supports
             .iter()
-            .map(|s| {
-                let [u, _] = channels[s.channel];
-                let o = Rot2::new(u[2]).apply(constant([s.frame.x, s.frame.z])) + xz(u[0], u[1]);
-                Pose2::at(o, s.frame.pitch + u[2])
+            .zip(&moved)
+            .map(|(s, m)| {
+                let o = m.turn.apply(constant([s.frame.x, s.frame.z])) + xz(m.u[0], m.u[1]);
+                Pose2::at(o, s.frame.pitch + m.u[2])
             })
             .collect();
         let couplings = self
@@ -478,7 +491,7 @@ impl System {
             .zip(&self.couplings)
             .map(|(c, r)| {
                 let (pa, _, _) = frames[c.a.body].point(c.a.point);
-                let b = self.end_motion(r.end, &channels, &frames);
+                let b = self.end_motion(r.end, &moved, &frames);
                 (to_array(pa), to_array(b.p))
             })
             .collect();
