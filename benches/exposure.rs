@@ -76,7 +76,11 @@ fn weighting_and_metrics_1h_3axes_1khz(bencher: divan::Bencher) {
 #[divan::bench(sample_count = 5)]
 fn per_sample_1h_3axes_1khz(bencher: divan::Bencher) {
     let axes = record();
-    assert_eq!(evaluate_per_sample(&axes), evaluate(&axes), "blocks and samples agree");
+    assert_eq!(
+        evaluate_per_sample(&axes),
+        evaluate(&axes),
+        "blocks and samples agree"
+    );
     bencher.bench(|| evaluate_per_sample(divan::black_box(&axes)));
 }
 

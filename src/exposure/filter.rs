@@ -198,7 +198,8 @@ fn cascade<const N: usize, const ALLPASS: bool>(
         .try_into()
         .expect("the caller matched the section count");
     for (y, &x) in output.iter_mut().zip(input) {
-        *y = (local.iter_mut().enumerate()).fold(x, |v, (k, s)| section(s, v, ALLPASS && k == N - 1));
+        *y = (local.iter_mut().enumerate())
+            .fold(x, |v, (k, s)| section(s, v, ALLPASS && k == N - 1));
     }
     sections.copy_from_slice(&local);
 }
@@ -310,8 +311,14 @@ mod tests {
                             break;
                         }
                     }
-                    let same = expected.iter().zip(&got).all(|(a, b)| a.to_bits() == b.to_bits());
-                    assert!(same, "{w} at {fs} Hz, {design:?}: blocks differ from samples");
+                    let same = expected
+                        .iter()
+                        .zip(&got)
+                        .all(|(a, b)| a.to_bits() == b.to_bits());
+                    assert!(
+                        same,
+                        "{w} at {fs} Hz, {design:?}: blocks differ from samples"
+                    );
                 }
             }
         }

@@ -397,22 +397,7 @@ impl System {
         let mut moment = elastic_force(model, &spec.pitch, pitch_deflection)
             + T::cst(spec.pitch.damping) * pitch_rate;
         if law == ContactLaw::Unilateral && spec.unilateral {
-            if fnorm.value() > 0.0 {
-                // Lifted off: the surface cannot pull the body back, and without contact there is no shear.
-                fnorm = T::zero();
-                fshear = T::zero();
-                moment = T::zero();
-            } else {
-                // The shear never exceeds the normal force (a friction limit, μ = 1), so it fades to zero
-                // with the normal force instead of vanishing at lift-off: a force that jumps with the
-                // state leaves some implicit steps without a solution, at any step size.
-                let cap = -fnorm;
-                if fshear.value() > cap.value() {
-                    fshear = cap;
-                } else if fshear.value() < -cap.value() {
-                    fshear = -cap;
-                }
-            }
+            (fnorm, fshear, moment) = unilateral(fnorm, fshear, moment);
         }
         // A massless node balances its series element against the force the chain passes on (zero once
         // lifted off: the cushion then relaxes on its own).
@@ -452,6 +437,26 @@ impl System {
             series_rate: [0, 1].map(|k| spec.series[k].map_or(T::zero(), |s| c.qd[s.dof])),
         }
     }
+}
+
+/// A unilateral contact's normal force, shear and moment from its laws' `fnorm`, `fshear`, `moment`.
+fn unilateral<T: Real>(fnorm: T, fshear: T, moment: T) -> (T, T, T) {
+    if fnorm.value() > 0.0 {
+        // Lifted off: the surface cannot pull the body back, and without contact there is no shear.
+        return (T::zero(), T::zero(), T::zero());
+    }
+    // The shear never exceeds the normal force (a friction limit, μ = 1), so it fades to zero with the
+    // normal force instead of vanishing at lift-off: a force that jumps with the state leaves some
+    // implicit steps without a solution, at any step size.
+    let cap = -fnorm;
+    let fshear = if fshear.value() > cap.value() {
+        cap
+    } else if fshear.value() < -cap.value() {
+        -cap
+    } else {
+        fshear
+    };
+    (fnorm, fshear, moment)
 }
 
 /// Where things are, for drawing: body frames, support frames and coupling end points at (q, u).
