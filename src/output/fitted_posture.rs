@@ -718,7 +718,7 @@ fn csv_text(header: &str, rows: impl IntoIterator<Item = Vec<String>>) -> String
 
 /// fit-parameters.csv: each fitted parameter, its bounds with their source, start, result, bound hit.
 fn parameters_csv(params: &[ParamRow]) -> String {
-    let header = "paths,postures,specific_to,lower,upper,bound_source,start,fitted,at_bound";
+    let header = "paths,postures,specific_to,lower,upper,bound_source,start,fitted,at_bound,scale";
     csv_text(
         header,
         params.iter().map(|p| {
@@ -732,6 +732,7 @@ fn parameters_csv(params: &[ParamRow]) -> String {
                 format!("{:e}", p.start),
                 format!("{:e}", p.fitted),
                 p.at_bound.to_string(),
+                p.scale.clone(),
             ]
         }),
     )
