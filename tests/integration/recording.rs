@@ -556,3 +556,67 @@ fn a_published_model_of_free_bodies_bushings_and_series_cushions_is_recorded() {
         assert_eq!(rb.time_points(&p, "frame").len(), ms.len() * 4, "{p}");
     }
 }
+
+#[test]
+fn a_ride_recording_has_an_occupant_view_with_its_own_labels_and_scale() {
+    let sys =
+        crate::common::system("postures/vehicles/half-car-suspended-seat-normal-backrest-20.yaml");
+    let model = &sys.model;
+    let traj = hand_made_trajectory(&sys, 5, 0.01);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("ride.rrd");
+    record_trajectory(&sys, &traj, &path, "ride").unwrap();
+    let rb = read_back(&path);
+    let vehicle_bodies = model.mounting.as_ref().unwrap().vehicle_bodies;
+    let (occupant, vehicle): (Vec<_>, Vec<_>) = model
+        .sensors
+        .iter()
+        .partition(|s| s.at.body >= vehicle_bodies);
+    assert!(occupant.len() >= 5 && !vehicle.is_empty());
+    // The occupant's sensors are labelled once each, in the label column, and not on the points.
+    let column = rb.entity("/world/sensor_labels");
+    let mut names: Vec<&str> = column.labels.iter().map(|l| l.as_str()).collect();
+    names.sort();
+    // With the floor's: on the vehicle body, at the surface the occupant's feet are on.
+    let mut want: Vec<&str> = occupant.iter().map(|s| s.name.as_str()).collect();
+    want.push("floor");
+    want.sort();
+    assert_eq!(names, want);
+    let points = rb.entity("/world/sensors");
+    for s in &occupant {
+        assert!(
+            !points
+                .labels
+                .iter()
+                .any(|l| l.split(", ").any(|n| n == s.name)),
+            "{} labelled on the points: {:?}",
+            s.name,
+            points.labels
+        );
+    }
+    for s in &vehicle {
+        assert!(points
+            .labels
+            .iter()
+            .any(|l| l.split(", ").any(|n| n == s.name)));
+    }
+    // The labels and their leader lines move with the sensors: one row per sample.
+    let times = traj.samples.len();
+    for p in ["/world/sensor_labels", "/world/sensor_labels/leaders"] {
+        assert_eq!(rb.time_points(p, "sim_time").len(), times, "{p}");
+    }
+    // A colour scale per part, and two 3-D views, each with its eye.
+    for part in ["vehicle", "occupant"] {
+        let scale = rb.entity(&format!("/world/colour_scale/{part}"));
+        assert!(scale
+            .labels
+            .iter()
+            .any(|l| l.starts_with(&format!("{part}:"))));
+    }
+    let eyes = rb
+        .blueprint_paths
+        .iter()
+        .filter(|p| p.ends_with("/EyeControls3D"))
+        .count();
+    assert_eq!(eyes, 2, "{:?}", rb.blueprint_paths);
+}

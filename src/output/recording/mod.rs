@@ -22,7 +22,10 @@
 //!                                       contact in tension ("in tension (lift-off in the nonlinear body)")
 //! world/joint_springs/<dof>             LineStrips3D: a seat suspension's spring (a prismatic joint's)
 //! world/colour_scale                    Points3D: labelled colour swatches (the colour scales, N) beside the body
-//! world/sensors                         Points3D, labelled with the sensor names
+//!                                       (an assembly's trajectory: `…/vehicle`, `…/occupant`, one per view)
+//! world/sensors                         Points3D, labelled with the sensor names (an assembly's: the vehicle's)
+//! world/sensor_labels[/leaders]         assemblies: the occupant's sensor labels in a column behind it, lines
+//!                                       to their sensors (the occupant's view only)
 //! world/mode_label                      Points3D, modes only: "mode k of N: f Hz, ζ" above the head
 //! info                                  TextDocument (markdown), static
 //! modes/current                         TextDocument, modes only: the current mode
@@ -42,12 +45,16 @@
 //! disabled. Files are written atomically ([`file`]).
 //!
 //! The files: `style` (sizes, colours, scales), `scene` (the drawing of a model and its motion),
+//! `assembly` (a vehicle with its occupant: the occupant's view, label column and the parts' scales),
+//! `framing` (eyes that fit a box, label columns that do not crowd),
 //! `blueprint` (plots and layout), `file` (paths and atomic writing), `trajectory` and `modes` (the two
 //! kinds of recording), `error`.
 
+mod assembly;
 mod blueprint;
 mod error;
 pub mod file;
+mod framing;
 mod modes;
 mod scene;
 mod style;

@@ -17,7 +17,7 @@ use super::style::{
     TENSION_LABEL,
 };
 use crate::mechanics::{Placement, ResolvedEnd, System};
-use crate::model::{Attachment, DofKind, Geometry, Model};
+use crate::model::{Attachment, DofKind, Geometry, Model, MountedSurface};
 use crate::planar::{Planar, Pose2, Rot2};
 
 /// Sensors closer than this at equilibrium (m) share one label, so labels do not overlap.
@@ -61,6 +61,9 @@ pub(super) struct Scene<'a> {
     pub(super) bounds: [f64; 4],
     /// Columns of colour scales drawn beside the body (one per scale).
     scale_columns: usize,
+    /// The occupant's sensors are labelled in a column of their own (an assembly's trajectory,
+    /// `assembly.rs`), not on their points.
+    label_column: bool,
 }
 
 impl<'a> Scene<'a> {
@@ -85,14 +88,21 @@ impl<'a> Scene<'a> {
             slab_half_width: half_width + 0.02,
             bounds: [0.0; 4],
             scale_columns: 1,
+            label_column: false,
         };
-        scene.bounds = scene.equilibrium_bounds();
+        scene.bounds = scene.bounds_of(None);
         scene
     }
 
     /// Leaves room for `n` colour scales side by side.
     pub(super) fn with_scale_columns(mut self, n: usize) -> Self {
         self.scale_columns = n.max(1);
+        self
+    }
+
+    /// Labels the occupant's sensors in a column of their own (`world/sensor_labels`), not on the points.
+    pub(super) fn with_occupant_label_column(mut self, yes: bool) -> Self {
+        self.label_column = yes;
         self
     }
 
@@ -110,7 +120,7 @@ impl<'a> Scene<'a> {
         self.body_part(self.model().sensors[s].at.body)
     }
 
-    fn body_part(&self, body: usize) -> Part {
+    pub(super) fn body_part(&self, body: usize) -> Part {
         match &self.model().mounting {
             None => Part::Whole,
             Some(m) if body < m.vehicle_bodies => Part::Vehicle,
@@ -118,43 +128,73 @@ impl<'a> Scene<'a> {
         }
     }
 
-    /// The sagittal-plane box around the body visuals and the support slabs at equilibrium.
-    fn equilibrium_bounds(&self) -> [f64; 4] {
+    /// Where everything is at equilibrium with no input.
+    pub(super) fn equilibrium_placement(&self) -> Placement {
         let u = vec![0.0; self.model().inputs.len()];
-        let p = self.sys.placement(&self.sys.equilibrium, &u);
+        self.sys.placement(&self.sys.equilibrium, &u)
+    }
+
+    /// The sagittal-plane box at equilibrium around the body visuals and the support slabs (`None`), or
+    /// around one part's: the vehicle's bodies and its road supports, or the occupant's bodies (and a
+    /// suspension seat) with the surfaces it sits on.
+    pub(super) fn bounds_of(&self, part: Option<Part>) -> [f64; 4] {
+        let p = self.equilibrium_placement();
         let mut b = [
             f64::INFINITY,
             f64::INFINITY,
             f64::NEG_INFINITY,
             f64::NEG_INFINITY,
         ];
-        let mut add = |[x, z]: [f64; 2], r: f64| {
+        let mut add_box = |[x, z]: [f64; 2], [hx, hz]: [f64; 2]| {
             b = [
-                b[0].min(x - r),
-                b[1].min(z - r),
-                b[2].max(x + r),
-                b[3].max(z + r),
+                b[0].min(x - hx),
+                b[1].min(z - hz),
+                b[2].max(x + hx),
+                b[3].max(z + hz),
             ];
         };
-        for (body, pose) in self.model().bodies.iter().zip(&p.bodies) {
+        let bodies = self.model().bodies.iter().zip(&p.bodies).enumerate();
+        let in_part = |i: usize| part.is_none_or(|x| self.body_part(i) == x);
+        for (_, (body, pose)) in bodies.filter(|(i, _)| in_part(*i)) {
             for v in &body.visuals {
-                let r = match v.geometry {
-                    Geometry::Box(s) => 0.5 * s[0].hypot(s[2]),
-                    Geometry::Cylinder { radius, length } => radius.hypot(0.5 * length),
-                    Geometry::Sphere(r) => r,
-                };
-                add(pose.apply([v.origin.x, v.origin.z]), r);
+                let at = pose.apply([v.origin.x, v.origin.z]);
+                add_box(at, half_extent(v, pose.pitch + v.origin.pitch));
             }
         }
-        for (s, pose) in p.supports.iter().enumerate() {
-            let (x0, x1) = self.support_extent(s);
-            add(pose.apply([x0, 0.0]), SLAB);
-            add(pose.apply([x1, 0.0]), SLAB);
+        let mut add = |at: [f64; 2], r: f64| add_box(at, [r, r]);
+        if part != Some(Part::Occupant) {
+            for (s, pose) in p.supports.iter().enumerate() {
+                let (x0, x1) = self.support_extent(s);
+                add(pose.apply([x0, 0.0]), SLAB);
+                add(pose.apply([x1, 0.0]), SLAB);
+            }
+        }
+        if part == Some(Part::Occupant) {
+            for (s, (x0, x1)) in self.mounted_extents() {
+                let on = |x: f64| p.bodies[s.body].apply(s.frame.apply([x, 0.0]));
+                add(on(x0), SLAB);
+                add(on(x1), SLAB);
+            }
         }
         if !b[0].is_finite() {
             return [-0.5, 0.0, 0.5, 1.0];
         }
         b
+    }
+
+    /// The largest x of a part's body visuals at equilibrium (its surfaces' slabs left out).
+    pub(super) fn bodies_front(&self, part: Part) -> f64 {
+        let p = self.equilibrium_placement();
+        let bodies = self.model().bodies.iter().zip(&p.bodies).enumerate();
+        bodies
+            .filter(|(i, _)| self.body_part(*i) == part)
+            .flat_map(|(_, (body, pose))| {
+                body.visuals.iter().map(move |v| {
+                    pose.apply([v.origin.x, v.origin.z])[0]
+                        + half_extent(v, pose.pitch + v.origin.pitch)[0]
+                })
+            })
+            .fold(f64::NEG_INFINITY, f64::max)
     }
 
     /// Where colour scale `k` is drawn: a column in front of the body (+x), from its top down.
@@ -174,7 +214,7 @@ impl<'a> Scene<'a> {
 
     /// How much larger than in an occupant's scene (about 1.5 m wide) the colour scales are drawn, so that
     /// their labels, whose size is fixed on screen, keep apart in a wider scene.
-    fn label_scale(&self) -> f64 {
+    pub(super) fn label_scale(&self) -> f64 {
         ((self.bounds[2] - self.bounds[0]) / 1.5).max(1.0)
     }
 
@@ -250,50 +290,64 @@ impl<'a> Scene<'a> {
     /// An assembly's occupant supports (seat pan, backrest, floor) as slabs fixed on the vehicle body (or
     /// the suspension seat) that carries them: `world/body/<body>/surfaces/<support>`.
     fn log_mounted_surfaces(&self, rec: &RecordingStream) -> Result<(), RecordingStreamError> {
-        let Some(m) = &self.model().mounting else {
-            return Ok(());
-        };
-        for s in &m.surfaces {
-            let xs: Vec<f64> = s
-                .couplings
-                .iter()
-                .filter_map(|&c| match self.sys.couplings[c].end {
-                    ResolvedEnd::Body { point, .. } => Some(s.frame.apply_inverse(point)[0]),
-                    ResolvedEnd::Support { .. } => None,
-                })
-                .collect();
+        for (s, x) in self.mounted_extents() {
             let body = &self.model().bodies[s.body].name;
             rec.log_static(
                 entity(&["world", "body", body, "surfaces", &s.name]),
-                &self.slab(s.frame, extent(&xs), &s.name),
+                &self.slab(s.frame, x, &s.name),
             )?;
         }
         Ok(())
     }
 
+    /// An assembly's mounted surfaces with the x range (surface frame) of their slabs: the coupling
+    /// points on them ± 0.15 m, at least 0.4 m. None for a posture.
+    fn mounted_extents(&self) -> Vec<(&MountedSurface, (f64, f64))> {
+        let Some(m) = &self.model().mounting else {
+            return Vec::new();
+        };
+        m.surfaces
+            .iter()
+            .map(|s| {
+                let xs: Vec<f64> = s
+                    .couplings
+                    .iter()
+                    .filter_map(|&c| match self.sys.couplings[c].end {
+                        ResolvedEnd::Body { point, .. } => Some(s.frame.apply_inverse(point)[0]),
+                        ResolvedEnd::Support { .. } => None,
+                    })
+                    .collect();
+                (s, extent(&xs))
+            })
+            .collect()
+    }
+
     /// The sensors' labels: sensors closer than LABEL_MERGE at equilibrium share one label ("a, b"), so
-    /// that labels do not overlap.
+    /// that labels do not overlap. With an occupant label column (an assembly's trajectory) the occupant's
+    /// sensors are not labelled here: their labels are that column (the occupant's view only).
     fn log_sensor_labels(&self, rec: &RecordingStream) -> Result<(), RecordingStreamError> {
         let sensors = &self.model().sensors;
         if sensors.is_empty() {
             return Ok(());
         }
-        let u = vec![0.0; self.model().inputs.len()];
-        let p = self.sys.placement(&self.sys.equilibrium, &u);
+        let p = self.equilibrium_placement();
         let at: Vec<[f64; 2]> = sensors
             .iter()
             .map(|s| p.bodies[s.at.body].apply(s.at.point))
             .collect();
+        let labelled = |i: usize| !self.label_column || self.sensor_part(i) != Part::Occupant;
         let mut labels = vec![String::new(); sensors.len()];
         let mut owner: Vec<usize> = (0..sensors.len()).collect();
         for i in 0..sensors.len() {
             if let Some(j) = (0..i).find(|&j| {
-                owner[j] == j && (at[i][0] - at[j][0]).hypot(at[i][1] - at[j][1]) < LABEL_MERGE
+                owner[j] == j
+                    && labelled(j)
+                    && (at[i][0] - at[j][0]).hypot(at[i][1] - at[j][1]) < LABEL_MERGE
             }) {
                 owner[i] = j;
             }
         }
-        for (i, s) in sensors.iter().enumerate() {
+        for (i, s) in sensors.iter().enumerate().filter(|(i, _)| labelled(*i)) {
             let l = &mut labels[owner[i]];
             if !l.is_empty() {
                 l.push_str(", ");
@@ -317,30 +371,11 @@ impl<'a> Scene<'a> {
         rec: &RecordingStream,
         scales: &[ColourScale],
     ) -> Result<(), RecordingStreamError> {
-        let y = self.side_y as f32;
-        let (mut positions, mut colours, mut radii, mut labels) =
-            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let mut swatches = Swatches::default();
         for (k, scale) in scales.iter().enumerate() {
-            let [x, z] = self.scale_origin(k);
-            let step = SWATCH_STEP * self.label_scale();
-            let at = |i: usize| [x as f32, y, (z - step * i as f64) as f32];
-            // The title (two lines) one step higher than a one-line label, clear of the first swatch.
-            positions.push([x as f32, y, (z + step) as f32]);
-            colours.push(Color::from_rgb(235, 235, 235));
-            radii.push(0.001f32);
-            labels.push(scale.title.clone());
-            for (i, (colour, label)) in scale.entries.iter().enumerate() {
-                positions.push(at(i + 1));
-                colours.push(*colour);
-                radii.push(SWATCH_RADIUS * self.label_scale() as f32);
-                labels.push(label.clone());
-            }
+            swatches.add(self.scale_origin(k), self.side_y, self.label_scale(), scale);
         }
-        let points = Points3D::new(positions)
-            .with_colors(colours)
-            .with_radii(radii)
-            .with_labels(labels)
-            .with_show_labels(true);
+        let points = swatches.points();
         if rec.now().is_empty() {
             rec.log_static("world/colour_scale", &points)
         } else {
@@ -593,8 +628,9 @@ impl<'a> Scene<'a> {
             )
         } else {
             let scales = if self.model().mounting.is_some() {
-                "The vehicle's couplings (suspensions, tyres) and the occupant's have a scale each: \
-                 arrows and colours are relative to the largest force of their own part."
+                "The vehicle's couplings (suspensions, tyres) and the occupant's have a scale each, \
+                 drawn in the view of their part (the whole ride's, the occupant's): arrows and colours \
+                 are relative to the largest force of their own part."
             } else {
                 ""
             };
@@ -606,9 +642,11 @@ impl<'a> Scene<'a> {
             )
         };
         let mounted = if self.model().mounting.is_some() {
-            " The occupant's seat pan, backrest and floor are slabs fixed on the vehicle body (or the \
-             suspension seat) that carries them; a seat suspension's spring is drawn dark grey from the \
-             body to the seat (its force is not in the samples)."
+            " Two views: the whole ride, and the occupant on its seat framed close. The occupant's seat \
+             pan, backrest and floor are slabs fixed on the vehicle body (or the suspension seat) that \
+             carries them; a seat suspension's spring is drawn dark grey from the body to the seat (its \
+             force is not in the samples). The occupant's sensors are labelled in its view only, in a \
+             column behind its back joined to each sensor by a green line."
         } else {
             ""
         };
@@ -621,6 +659,23 @@ impl<'a> Scene<'a> {
             self.side_y
         )
     }
+}
+
+/// Half the x and z extent of a visual in the sagittal plane, turned by its roll and then `pitch` (its
+/// body's and its own): a box's or a cylinder's own extents turned, not the circle around them, which
+/// for a vehicle's 4 m body would add 2 m above and below it.
+fn half_extent(v: &crate::model::Visual, pitch: f64) -> [f64; 2] {
+    let (sr, cr) = v.roll.sin_cos();
+    // In the visual's frame after its roll: x unchanged, z from its own z and y.
+    let [hx, hz] = match v.geometry {
+        Geometry::Box(s) => [0.5 * s[0], 0.5 * (cr.abs() * s[2] + sr.abs() * s[1])],
+        Geometry::Cylinder { radius, length } => {
+            [radius, cr.abs() * 0.5 * length + sr.abs() * radius]
+        }
+        Geometry::Sphere(r) => [r, r],
+    };
+    let (sp, cp) = pitch.sin_cos();
+    [cp.abs() * hx + sp.abs() * hz, sp.abs() * hx + cp.abs() * hz]
 }
 
 /// x range of a slab: the points on it ± 0.15 m, at least 0.4 m.
@@ -731,6 +786,43 @@ fn log_visuals(
         )?;
     }
     Ok(())
+}
+
+/// The points of colour scales: a title, then each (colour, label) entry one step lower.
+#[derive(Default)]
+pub(super) struct Swatches {
+    positions: Vec<[f32; 3]>,
+    colours: Vec<Color>,
+    radii: Vec<f32>,
+    labels: Vec<String>,
+}
+
+impl Swatches {
+    /// `scale` as a column from `[x, z]` down in the plane y = `y`, its swatches and spacing `size`
+    /// times SWATCH_RADIUS and SWATCH_STEP.
+    pub(super) fn add(&mut self, [x, z]: [f64; 2], y: f64, size: f64, scale: &ColourScale) {
+        let step = SWATCH_STEP * size;
+        let at = |i: usize| [x as f32, y as f32, (z - step * i as f64) as f32];
+        // The title (two lines) one step higher than a one-line label, clear of the first swatch.
+        self.positions.push([x as f32, y as f32, (z + step) as f32]);
+        self.colours.push(Color::from_rgb(235, 235, 235));
+        self.radii.push(0.001f32);
+        self.labels.push(scale.title.clone());
+        for (i, (colour, label)) in scale.entries.iter().enumerate() {
+            self.positions.push(at(i + 1));
+            self.colours.push(*colour);
+            self.radii.push(SWATCH_RADIUS * size as f32);
+            self.labels.push(label.clone());
+        }
+    }
+
+    pub(super) fn points(self) -> Points3D {
+        Points3D::new(self.positions)
+            .with_colors(self.colours)
+            .with_radii(self.radii)
+            .with_labels(self.labels)
+            .with_show_labels(true)
+    }
 }
 
 /// Shapes of one kind on one body.

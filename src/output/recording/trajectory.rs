@@ -4,10 +4,15 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use rerun::blueprint::{Blueprint, Horizontal, Spatial3DView, Tabs, TextDocumentView, Vertical};
+use rerun::blueprint::{
+    Blueprint, ContainerLike, Horizontal, Spatial3DView, Tabs, TextDocumentView, Vertical,
+};
 use rerun::log::TimeColumn;
-use rerun::{LineStrips3D, RecordingStream, RecordingStreamError, TextDocument, Transform3D};
+use rerun::{
+    LineStrips3D, Points3D, RecordingStream, RecordingStreamError, TextDocument, Transform3D,
+};
 
+use super::assembly::OccupantView;
 use super::blueprint::{with_panels, Plots, ViewProperties};
 use super::error::RecordingError;
 use super::file::write_atomically;
@@ -112,17 +117,33 @@ pub fn record_trajectory_with(
     let times: Vec<f64> = s.iter().map(|x| x.t).collect();
     let placements: Vec<Placement> = s.iter().map(|x| sys.placement(&x.q, &x.u)).collect();
     let parts = parts_of(sys);
-    let scene = Scene::new(sys).with_scale_columns(parts.len());
+    // An assembly: the occupant in a view of its own, its sensors labelled in a column beside it.
+    let assembly = sys.model.mounting.is_some();
+    let scene = Scene::new(sys)
+        .with_scale_columns(parts.len())
+        .with_occupant_label_column(assembly);
     let (looks, scales) = coupling_looks(&scene, &s, &placements, &parts);
     let plots = trajectory_plots(&scene, &s, opts.road.is_some());
+    let occupant = assembly.then(|| scene.occupant_view());
 
     let mut props = ViewProperties::default();
-    let blueprint = trajectory_blueprint(&scene, &plots, &mut props);
+    let views = match &occupant {
+        Some(view) => assembly_views(&scene, view, &mut props),
+        None => posture_view(&scene, &mut props),
+    };
+    let blueprint = trajectory_blueprint(views, &plots, &mut props);
     let app = (SIMULATION_APP_ID, opts.name.as_str());
     write_atomically(path, app, &blueprint, &props, |rec| {
         let index = || vec![TimeColumn::new_duration_secs(SIM_TIME, times.clone())];
         scene.log_static(rec)?;
-        scene.log_colour_scales(rec, &scales)?;
+        match &occupant {
+            Some(view) => {
+                scene.log_part_colour_scales(rec, (&parts, &scales), view)?;
+                scene.log_label_column(rec, &view.column)?;
+                scene.log_label_column_motion(rec, &index, &placements, &view.column)?;
+            }
+            None => scene.log_colour_scales(rec, &scales)?,
+        }
         scene.log_motion(rec, &index, &placements, &looks)?;
         if let Some(road) = &opts.road {
             log_road(rec, &scene, road, &index, &times)?;
@@ -328,13 +349,66 @@ fn trajectory_plots(scene: &Scene, s: &[&Sample], road: bool) -> Plots {
     plots
 }
 
-/// Left, the 3-D view above the `about` text; right, two tab groups of plots (inputs and sensors above,
-/// forces below).
-fn trajectory_blueprint(scene: &Scene, plots: &Plots, props: &mut ViewProperties) -> Blueprint {
+/// A posture's 3-D view above the `about` text.
+fn posture_view(scene: &Scene, props: &mut ViewProperties) -> ContainerLike {
     let body = props.view(
         Spatial3DView::new("seen from the right (−y)").with_origin("/world"),
         &[("EyeControls3D", &scene.side_camera())],
     );
+    Vertical::new([
+        body,
+        TextDocumentView::new("about").with_origin("/info").into(),
+    ])
+    .with_row_shares([5.0, 1.0])
+    .into()
+}
+
+/// An assembly's views: the whole ride above, the occupant on its seat framed close beside the `about`
+/// text below. Each shows the colour scale of its own part; the occupant's sensor labels are in its view
+/// only (in the whole view they would cover each other).
+/// The shares are what `assembly::RIDE_VIEW_PX` and `OCCUPANT_VIEW_PX` assume.
+fn assembly_views(scene: &Scene, view: &OccupantView, props: &mut ViewProperties) -> ContainerLike {
+    let ride = props.view(
+        Spatial3DView::new("the ride, seen from the right (−y)")
+            .with_origin("/world")
+            .with_contents([
+                "+ $origin/**",
+                "- /world/sensor_labels/**",
+                "- /world/colour_scale/occupant",
+            ]),
+        &[("EyeControls3D", &scene.ride_eye())],
+    );
+    // The vehicle's sensor labels (`body`, `front`) would stand among the occupant's column: hidden here
+    // (the floor's is in the column).
+    let occupant = props.view(
+        Spatial3DView::new("occupant and seat, seen from the right (−y)")
+            .with_origin("/world")
+            .with_contents(["+ $origin/**", "- /world/colour_scale/vehicle"])
+            .with_override(
+                "/world/sensors",
+                &Points3D::update_fields().with_show_labels(false),
+            ),
+        &[("EyeControls3D", &scene.occupant_eye(view))],
+    );
+    Vertical::new([
+        ride,
+        Horizontal::new([
+            occupant,
+            TextDocumentView::new("about").with_origin("/info").into(),
+        ])
+        .with_column_shares([7.0, 3.0])
+        .into(),
+    ])
+    .with_row_shares([2.0, 3.0])
+    .into()
+}
+
+/// Left, the 3-D `views`; right, two tab groups of plots (inputs and sensors above, forces below).
+fn trajectory_blueprint(
+    views: ContainerLike,
+    plots: &Plots,
+    props: &mut ViewProperties,
+) -> Blueprint {
     let (first, second): (Vec<_>, Vec<_>) = plots.plots.iter().partition(|p| {
         p.title.contains("sensor")
             || p.title.starts_with("input")
@@ -342,12 +416,7 @@ fn trajectory_blueprint(scene: &Scene, plots: &Plots, props: &mut ViewProperties
     });
     let blueprint = Blueprint::new(
         Horizontal::new([
-            Vertical::new([
-                body,
-                TextDocumentView::new("about").with_origin("/info").into(),
-            ])
-            .with_row_shares([5.0, 1.0])
-            .into(),
+            views,
             Vertical::new([
                 Tabs::new(first.iter().map(|p| p.view(props, 420.0))).into(),
                 Tabs::new(second.iter().map(|p| p.view(props, 420.0))).into(),
