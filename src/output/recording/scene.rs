@@ -155,10 +155,19 @@ impl<'a> Scene<'a> {
         };
         let bodies = self.model().bodies.iter().zip(&p.bodies).enumerate();
         let in_part = |i: usize| part.is_none_or(|x| self.body_part(i) == x);
+        // A posture's box stays the circles around its visuals, which its recordings' labels (mode label,
+        // colour scale, tension rows) were placed for; an assembly's vehicle body is 4 m long, whose
+        // circle would add 2 m above and below it, so an assembly's box is the visuals' own extents.
+        let tight = self.model().mounting.is_some();
         for (_, (body, pose)) in bodies.filter(|(i, _)| in_part(*i)) {
             for v in &body.visuals {
                 let at = pose.apply([v.origin.x, v.origin.z]);
-                add_box(at, half_extent(v, pose.pitch + v.origin.pitch));
+                let half = if tight {
+                    half_extent(v, pose.pitch + v.origin.pitch)
+                } else {
+                    [circle_radius(v); 2]
+                };
+                add_box(at, half);
             }
         }
         let mut add = |at: [f64; 2], r: f64| add_box(at, [r, r]);
@@ -658,6 +667,15 @@ impl<'a> Scene<'a> {
              share a label). {colours}\n",
             self.side_y
         )
+    }
+}
+
+/// The radius of the circle around a visual in the sagittal plane.
+fn circle_radius(v: &crate::model::Visual) -> f64 {
+    match v.geometry {
+        Geometry::Box(s) => 0.5 * s[0].hypot(s[2]),
+        Geometry::Cylinder { radius, length } => radius.hypot(0.5 * length),
+        Geometry::Sphere(r) => r,
     }
 }
 
