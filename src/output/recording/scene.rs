@@ -206,11 +206,13 @@ impl<'a> Scene<'a> {
             .fold(f64::NEG_INFINITY, f64::max)
     }
 
-    /// Where colour scale `k` is drawn: a column in front of the body (+x), from its top down.
+    /// Where colour scale `k` is drawn: a column in front of the body (+x), from near its top down.
+    /// Its title is written two steps below the top of the drawing, clear of a modes recording's label
+    /// above the head (`label_point`), which is as wide as the drawing and would be written over it.
     fn scale_origin(&self, k: usize) -> [f64; 2] {
         [
             self.bounds[2] + 0.25 + self.scale_spacing() * k as f64,
-            self.bounds[3],
+            self.bounds[3] - 2.0 * SWATCH_STEP * self.label_scale(),
         ]
     }
 
