@@ -9,9 +9,10 @@
 use std::path::PathBuf;
 
 use divan::{black_box, Bencher};
+use seatdyn::analysis::Linearised;
 use seatdyn::batch::{Plan, Shard, Vary};
 use seatdyn::model::Model;
-use seatdyn::validation::sensitivity::{self, batch_checks, batch_grid, Linearised};
+use seatdyn::validation::sensitivity::{self, batch_checks, batch_grid};
 
 const VARIANTS: usize = 200;
 

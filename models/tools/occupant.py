@@ -246,7 +246,16 @@ CONTACTS = {
 # The buttock under the pelvis is stiffer when the back is supported: Liang & Chiang (2008) Table 5 gives kv2
 # without a backrest (*2, 151625 N/m) and with a vertical or inclined backrest (*3, 212275 N/m). The same ratio
 # multiplies the fitted ischial k1 in every posture with a backrest (`scale` in models/fits/occupant-joint.yaml).
-BACK_SEAT_RATIO = 212275.0 / 151625.0
+def fitted_scale(path, param):
+    """The factor of `param`'s `scale` in the fit's result (its `scale` column, `x1.4 in a;b`), so that the
+    postures the fit did not see take the ratio the fit used."""
+    with open(os.path.join(ROOT, path)) as f:
+        row = next(r for r in csv.DictReader(f) if r["paths"] == param)
+    return float(row["scale"].split()[0].lstrip("x"))
+
+
+BACK_SEAT_RATIO = fitted_scale("models/fits/occupant-joint.fitted.csv", "couplings.ischial.normal.stiffness")
+assert BACK_SEAT_RATIO == 212275.0 / 151625.0, "the spec's scale is no longer Liang & Chiang's kv2 ratio"
 BACK_SEAT_NOTE = ("normal k1 here x1.4, the backrest's: Liang & Chiang 2008 Table 5 kv2 with a vertical or inclined "
                   "backrest (*3, 212275 N/m) over kv2 without (*2, 151625 N/m), the `scale` of models/fits/occupant-joint.yaml")
 SOFT_KS = float(os.environ.get("SEATDYN_SOFT_KS", "2.0e4"))   # set by the softening search (models/README.md)

@@ -16,3 +16,4 @@ pub mod time;
 pub use linear::frf::{frequency_response, Frf, FrfError, FrfPlan, Method, Quantity, QuantityKind};
 pub use linear::linearisation::{linearise, LinearModel};
 pub use linear::modes::{modes, Mode};
+pub use linear::stability::Linearised;

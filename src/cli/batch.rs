@@ -78,7 +78,7 @@ pub fn run(paths: &[PathBuf], args: &BatchArgs, report: Option<&Path>) -> anyhow
     let threads = threads(args.threads)?;
     let bar = super::count_bar(count as u64, "variants");
     let freqs = batch_grid();
-    let check = |systems: &[&sensitivity::Linearised]| batch_checks(systems, &freqs);
+    let check = |systems: &[&seatdyn::analysis::Linearised]| batch_checks(systems, &freqs);
     let tick = || bar.inc(1);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)

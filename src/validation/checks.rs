@@ -11,8 +11,7 @@ use super::datasets::{
 };
 use super::targets::{OneDofTarget, TargetError, Targets};
 use crate::analysis::linear::eigen::C64;
-use crate::analysis::linear::frf::check_frequencies;
-use crate::analysis::{linearise, Frf, FrfError, FrfPlan, LinearModel, Method};
+use crate::analysis::{linearise, Frf, FrfError, FrfPlan, LinearModel, Linearised, Method};
 use crate::mechanics::System;
 use crate::model::{InputId, QuantityId};
 
@@ -105,7 +104,12 @@ pub struct OneDofFit {
 
 /// AM(f)/(m0 + m1) of the 1-DoF model with parameters (f0, ζ, r = m1/(m0 + m1)).
 fn one_dof(f: f64, f0: f64, zeta: f64, r: f64) -> C64 {
-    C64::new(1.0 - r, 0.0) + suspended(f, f0, zeta) * r
+    with_share(suspended(f, f0, zeta), r)
+}
+
+/// The whole body's AM/(m0 + m1) from the suspended mass's AM/m1 `h` and its share `r`.
+fn with_share(h: C64, r: f64) -> C64 {
+    C64::new(1.0 - r, 0.0) + h * r
 }
 
 /// The suspended mass's AM(f)/m1 of the 1-DoF model: (1 + 2iζs)/(1 − s² + 2iζs), s = f/f0.
@@ -163,12 +167,11 @@ pub fn fit_1dof(freqs: &[f64], data: &[C64]) -> OneDofFit {
             let h05 = suspended(0.5, f0, zeta);
             for k in 1..=5 {
                 let r = 0.2 * k as f64;
-                let mix = |h: C64| C64::new(1.0 - r, 0.0) + h * r;
-                let norm = mix(h05);
+                let norm = with_share(h05, r);
                 let c: f64 = shape
                     .iter()
                     .zip(&ds)
-                    .map(|(&h, d)| (mix(h) / norm - d).norm_sqr())
+                    .map(|(&h, d)| (with_share(h, r) / norm - d).norm_sqr())
                     .sum();
                 if c < best.1 {
                     best = ([f0, zeta, r], c);
@@ -272,24 +275,32 @@ impl PostureResponse {
 /// Linearises `sys` about its equilibrium and computes its FRFs to every input on [`grid`]; reads the
 /// datasets its posture file says it was fitted to (none when the file cannot be read back).
 pub fn posture_response(sys: &System) -> PostureResponse {
+    let lin = linearise(sys);
+    validation_response(sys, &lin, FrfPlan::new(&lin, Method::Auto).as_ref())
+}
+
+/// [`posture_response`] of a system linearised and checked stable already (validate's postures: one
+/// linearisation and one decomposition for both).
+pub fn linearised_response(l: &Linearised) -> PostureResponse {
+    validation_response(&l.sys, &l.lin, l.plan.as_ref())
+}
+
+fn validation_response(
+    sys: &System,
+    lin: &LinearModel,
+    plan: Result<&FrfPlan, &FrfError>,
+) -> PostureResponse {
     let inputs: Vec<usize> = (0..sys.model.inputs.len()).collect();
-    let mut r = posture_response_on(sys, &grid(), &inputs);
+    let mut r = posture_response_of(sys, lin, plan, &grid(), &inputs);
     if let Ok(text) = std::fs::read_to_string(&sys.model.posture_file) {
         r.fitted_datasets = fitted_dataset_stems(&text);
     }
     r
 }
 
-/// The same on `freqs` (which must start at 0.5 Hz: the checks read the first point) for the model
-/// inputs `inputs` (the checks need `seat:z`; batches compute only that).
-pub fn posture_response_on(sys: &System, freqs: &[f64], inputs: &[usize]) -> PostureResponse {
-    let lin = linearise(sys);
-    let plan = FrfPlan::new(&lin, Method::Auto);
-    posture_response_of(sys, &lin, plan.as_ref(), freqs, inputs)
-}
-
-/// The same from the linear model and FRF plan of `sys` already made (a batch variant makes them once
-/// for its stability check and its checks).
+/// The response of `sys` from its linear model and FRF plan, on `freqs` (which must start at 0.5 Hz:
+/// the checks read the first point) for the model inputs `inputs` (the checks need `seat:z`; batches
+/// compute only that).
 pub fn posture_response_of(
     sys: &System,
     lin: &LinearModel,
@@ -299,10 +310,7 @@ pub fn posture_response_of(
 ) -> PostureResponse {
     let frf = plan
         .map_err(Clone::clone)
-        .and_then(|p| {
-            check_frequencies(freqs)?;
-            p.evaluate(&sys.model, lin, freqs, inputs)
-        })
+        .and_then(|p| p.evaluate(&sys.model, lin, freqs, inputs))
         .map_err(NoResponse);
     let static_seat_pan_kg = sys
         .model

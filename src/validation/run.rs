@@ -5,14 +5,14 @@
 use std::path::{Path, PathBuf};
 
 use super::checks::{
-    cross_posture_checks, dataset_checks, posture_checks, posture_response, CheckResult,
+    cross_posture_checks, dataset_checks, linearised_response, posture_checks, CheckResult,
     CurveComparison, PostureResponse,
 };
 use super::datasets::Dataset;
 use super::softening::{softening_check, SOFTENING_POSTURE};
-use crate::analysis::linear::stability::{check_stability, Unstable};
-use crate::analysis::linearise;
+use crate::analysis::linear::stability::Unstable;
 use crate::analysis::time::monitor::rest_warnings;
+use crate::analysis::Linearised;
 use crate::mechanics::{PostureError, System};
 
 /// What a validation run found.
@@ -80,15 +80,13 @@ pub fn validate_postures(
         for w in rest_warnings(&sys) {
             progress(Stage::Warning(&format!("{}: {w}", p.display())));
         }
-        check_stability(&sys.model, &linearise(&sys)).map_err(|source| {
-            ValidateError::Unstable {
-                path: p.clone(),
-                source,
-            }
+        let l = Linearised::new(sys).map_err(|source| ValidateError::Unstable {
+            path: p.clone(),
+            source,
         })?;
-        responses.push(posture_response(&sys));
-        if sys.model.name == SOFTENING_POSTURE {
-            softening_posture = Some(sys);
+        responses.push(linearised_response(&l));
+        if l.sys.model.name == SOFTENING_POSTURE {
+            softening_posture = Some(l.sys);
         }
         progress(Stage::PostureDone);
     }

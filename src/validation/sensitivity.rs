@@ -12,9 +12,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::checks::{cross_posture_checks, posture_checks, posture_response_of, CheckResult};
-use crate::analysis::linear::eigen::decompose;
-use crate::analysis::linear::stability::{check_decomposed, Unstable};
-use crate::analysis::{linearise, FrfError, FrfPlan, LinearModel, Method};
+use crate::analysis::Linearised;
 use crate::batch::{Plan, Shard, Vary};
 use crate::mechanics::System;
 use crate::model::parameters::{self, Parameter};
@@ -131,28 +129,6 @@ pub struct VariantResult {
     pub checks: Vec<CheckResult>,
     /// Why the variant could not be evaluated (no equilibrium), if so.
     pub error: Option<String>,
-}
-
-/// A variant's posture at its equilibrium, linearised once: what its stability check and its checks
-/// both read (one linearisation and one eigen-decomposition per posture and variant).
-pub struct Linearised {
-    /// The system.
-    pub sys: System,
-    /// Its linear model.
-    pub lin: LinearModel,
-    /// Its FRF plan (modal when well conditioned), or why there is none.
-    pub plan: Result<FrfPlan, FrfError>,
-}
-
-impl Linearised {
-    /// Linearises `sys` and decomposes it once; an error when it grows away from its equilibrium.
-    pub fn new(sys: System) -> Result<Linearised, Unstable> {
-        let lin = linearise(&sys);
-        let eig = decompose(&lin);
-        check_decomposed(&sys.model, &lin, eig.as_ref())?;
-        let plan = FrfPlan::decomposed(&lin, Method::Auto, eig);
-        Ok(Linearised { sys, lin, plan })
-    }
 }
 
 /// The checks a batch judges each variant by, given its postures.

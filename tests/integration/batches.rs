@@ -3,11 +3,12 @@
 
 use std::path::{Path, PathBuf};
 
+use seatdyn::analysis::Linearised;
 use seatdyn::batch::{Plan, Shard, Vary};
 use seatdyn::model::Model;
 use seatdyn::output::variants;
 use seatdyn::validation::sensitivity::{
-    self, batch_checks, batch_grid, factor, pearson, percentile, Linearised,
+    self, batch_checks, batch_grid, factor, pearson, percentile,
 };
 
 use crate::common::{model, read, EXAMPLE};

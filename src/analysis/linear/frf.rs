@@ -318,12 +318,10 @@ pub fn frequency_response(
     inputs: &[usize],
     method: Method,
 ) -> Result<Frf, FrfError> {
-    check_frequencies(frequencies_hz)?;
     FrfPlan::new(lin, method)?.evaluate(model, lin, frequencies_hz, inputs)
 }
 
-/// Every frequency finite and positive.
-pub(crate) fn check_frequencies(frequencies_hz: &[f64]) -> Result<(), FrfError> {
+fn check_frequencies(frequencies_hz: &[f64]) -> Result<(), FrfError> {
     match frequencies_hz
         .iter()
         .find(|f| !(f.is_finite() && **f > 0.0))

@@ -4,8 +4,33 @@
 //! describe nothing that can be measured.
 
 use crate::analysis::linear::eigen::{decompose, StateEigen};
-use crate::analysis::linear::linearisation::LinearModel;
+use crate::analysis::linear::frf::{FrfError, FrfPlan, Method};
+use crate::analysis::linear::linearisation::{linearise, LinearModel};
+use crate::mechanics::System;
 use crate::model::Model;
+
+/// A system at its equilibrium, linearised once and checked stable: what its FRFs and its checks both
+/// read (one linearisation and one eigen-decomposition, where a stability check and an FRF plan made
+/// apart would each decompose).
+pub struct Linearised {
+    /// The system.
+    pub sys: System,
+    /// Its linear model.
+    pub lin: LinearModel,
+    /// Its FRF plan (modal when well conditioned), or why there is none.
+    pub plan: Result<FrfPlan, FrfError>,
+}
+
+impl Linearised {
+    /// Linearises `sys` and decomposes it once; an error when it grows away from its equilibrium.
+    pub fn new(sys: System) -> Result<Linearised, Unstable> {
+        let lin = linearise(&sys);
+        let eig = decompose(&lin);
+        check_decomposed(&sys.model, &lin, eig.as_ref())?;
+        let plan = FrfPlan::decomposed(&lin, Method::Auto, eig);
+        Ok(Linearised { sys, lin, plan })
+    }
+}
 
 /// Growth rates below this fraction of the largest |λ| are round-off of a marginal (zero) root.
 const RELATIVE_TOLERANCE: f64 = 1e-8;

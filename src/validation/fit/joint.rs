@@ -754,7 +754,7 @@ fn plans(models: &[Model], terms: &[Term], held_out: &[Term]) -> Result<Vec<Plan
             TermKind::Target(target) => {
                 plan.features = true;
                 plan.one_dof |= target.needs_1dof();
-                plan.whole_grid |= !matches!(target.kind, TargetKind::AmStatic);
+                plan.whole_grid |= target.needs_whole_grid();
             }
         }
     }

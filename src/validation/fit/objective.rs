@@ -137,6 +137,12 @@ impl Target {
         matches!(self.kind, TargetKind::AmNormalised1Dof { .. })
     }
 
+    /// Whether its features need the whole fit grid (a peak, the 1-DoF fit); `am_static` reads only
+    /// the grid's first point, 0.5 Hz.
+    pub(super) fn needs_whole_grid(&self) -> bool {
+        !matches!(self.kind, TargetKind::AmStatic)
+    }
+
     /// Its residuals (dimensionless, relative to the target) for the features `f` and, for a dataset,
     /// the model's FRF `frf` (which must hold the dataset's input).
     pub fn residuals(&self, f: &Features, frf: Option<&Frf>) -> Result<Vec<f64>, EvaluationError> {
