@@ -14,8 +14,9 @@ use super::frf_csv::unwrapped_phase_deg;
 use crate::analysis::linear::eigen::C64;
 use crate::exposure::third_octave::BandLevel;
 use crate::model::{InputId, QuantityId};
-use crate::validation::checks::{fairley_griffin_normalised_am, CurveComparison, PostureResponse};
+use crate::validation::checks::{CurveComparison, PostureResponse};
 use crate::validation::datasets::{DataRange, MassScaled, ModelCurve};
+use crate::validation::one_dof::fairley_griffin_normalised_am;
 use crate::validation::targets::Targets;
 
 /// The title of a frequency axis.

@@ -6,7 +6,7 @@ use crate::analysis::linear::eigen::C64;
 use crate::analysis::{frequency_response, linearise, Frf, FrfError, LinearModel, Method};
 use crate::mechanics::System;
 use crate::model::{InputId, Model, QuantityId};
-use crate::validation::checks::fit_1dof;
+use crate::validation::one_dof::fit_1dof;
 use crate::validation::peak::parabolic_peak;
 
 /// Why a posture's features cannot be computed.

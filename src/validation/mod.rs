@@ -16,6 +16,7 @@ pub mod compare;
 pub mod datasets;
 pub mod features;
 pub mod fit;
+pub mod one_dof;
 pub mod peak;
 pub mod run;
 pub mod sensitivity;

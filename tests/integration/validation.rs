@@ -5,7 +5,8 @@ use std::f64::consts::PI;
 use std::process::Command;
 
 use seatdyn::analysis::linear::eigen::C64;
-use seatdyn::validation::checks::{fit_1dof, grid, validate_posture};
+use seatdyn::validation::checks::{grid, validate_posture};
+use seatdyn::validation::one_dof::fit_1dof;
 use seatdyn::validation::validate_postures;
 
 use crate::common::{edited_example, system, EXAMPLE};
