@@ -100,23 +100,20 @@ pub fn run(paths: &[PathBuf], args: &BatchArgs, report: Option<&Path>) -> anyhow
         );
     }
     let failed_equilibrium = results.iter().filter(|r| r.error.is_some()).count() - n_unstable;
-    let written = variants::write(report, &plan, args.shard, &checks, &params)?;
+    let written = pool.install(|| variants::write(report, &plan, args.shard, &checks, &params))?;
     eprintln!(
         "{count} variants x {} postures in {:.2} s ({failed_equilibrium} without equilibrium); wrote {}",
         models.len(),
         started.elapsed().as_secs_f64(),
-        super::list_paths(&written)
+        super::list_paths(&written.paths)
     );
     if args.shard.is_none() {
-        print_summary(&checks, &params)?;
+        print_summary(&written.summaries)?;
     }
     Ok(())
 }
 
-fn print_summary(
-    checks: &[sensitivity::CheckRow],
-    params: &[sensitivity::ParameterRow],
-) -> anyhow::Result<()> {
+fn print_summary(summaries: &[sensitivity::Summary]) -> anyhow::Result<()> {
     say!(
         "{:<26} {:<26} {:>6} {:>7} {:>10} {:>10} {:>10}  most correlated parameter",
         "check",
@@ -127,7 +124,7 @@ fn print_summary(
         "p50",
         "p95"
     )?;
-    for s in sensitivity::summarise(checks, params) {
+    for s in summaries {
         if s.n == 0 {
             say!(
                 "{:<26} {:<26} {:>6} {:>7}  not applicable in this batch",

@@ -15,7 +15,7 @@ use super::table::CsvOut;
 use crate::batch::{Plan, Shard};
 use crate::model::csv_rows::{CsvError, CsvRows};
 use crate::model::input::{read_bounded, ReadError, MAX_TABLE_BYTES};
-use crate::validation::sensitivity::{summarise, CheckRow, ParameterRow};
+use crate::validation::sensitivity::{summarise, CheckRow, ParameterRow, Summary};
 
 /// A shard's plan file: the study's plan and which shard this is.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -101,59 +101,49 @@ pub(crate) fn suffix(shard: Option<Shard>) -> String {
     }
 }
 
-/// Writes the rows (and, for a whole study, the summaries) into `dir`; returns the files written.
+/// What [`write`] wrote: its files and, for a whole study, the summaries in summary.csv (empty for a shard).
+pub struct Written {
+    /// The files, in the order written.
+    pub paths: Vec<PathBuf>,
+    /// The per-check summaries.
+    pub summaries: Vec<Summary>,
+}
+
+/// Writes the rows (and, for a whole study, the summaries) into `dir`.
 pub fn write(
     dir: &Path,
     plan: &Plan,
     shard: Option<Shard>,
     checks: &[CheckRow],
     params: &[ParameterRow],
-) -> Result<Vec<PathBuf>, BatchError> {
+) -> Result<Written, BatchError> {
     std::fs::create_dir_all(dir).map_err(io(dir))?;
     let sfx = suffix(shard);
-    let mut written = Vec::new();
+    let vpath = dir.join(format!("variants{sfx}.csv"));
+    let ppath = dir.join(format!("parameters{sfx}.csv"));
+    // The two row files (400 000 lines for 10 000 variants of the occupant) and the summaries do not
+    // depend on each other: on the worker threads, instead of one after the other on one.
+    let ((v, p), summaries) = rayon::join(
+        || {
+            rayon::join(
+                || put_file(&vpath, |w| variant_rows(w, checks)),
+                || put_file(&ppath, |w| parameter_rows(w, params)),
+            )
+        },
+        || match shard {
+            None => summarise(checks, params),
+            Some(_) => Vec::new(),
+        },
+    );
+    v?;
+    p?;
+    let mut written = vec![vpath, ppath];
     let mut put = |name: String, f: &dyn Fn(&mut dyn Write) -> std::io::Result<()>| {
         let path = dir.join(name);
-        write_atomic(&path, f).map_err(io(&path))?;
+        put_file(&path, f)?;
         written.push(path);
         Ok::<(), BatchError>(())
     };
-    put(format!("variants{sfx}.csv"), &|w| {
-        let header = [
-            "variant",
-            "posture",
-            "check",
-            "measured",
-            "applicable",
-            "passed",
-        ];
-        let mut out = CsvOut::new(w, &header)?;
-        for c in checks {
-            // Only finite numbers leave the tool: a value that is not defined (the equilibrium of an
-            // unstable variant) is an empty cell, read back as undefined by `merge`.
-            let measured = if c.measured.is_finite() {
-                c.measured.to_string()
-            } else {
-                String::new()
-            };
-            out.row(&[
-                &c.variant,
-                &c.posture,
-                &c.id,
-                &measured,
-                &c.applicable,
-                &c.passed,
-            ])?;
-        }
-        out.finish()
-    })?;
-    put(format!("parameters{sfx}.csv"), &|w| {
-        let mut out = CsvOut::new(w, &["variant", "posture", "parameter", "value"])?;
-        for p in params {
-            out.row(&[&p.variant, &p.posture, &p.path, &p.value])?;
-        }
-        out.finish()
-    })?;
     match shard {
         Some(s) => {
             let digests = Digests {
@@ -175,10 +165,61 @@ pub fn write(
                 serde_json::to_writer_pretty(&mut *w, plan)?;
                 writeln!(w)
             })?;
-            write_summaries(&mut put, checks, params)?;
+            write_summaries(&mut put, &summaries)?;
         }
     }
-    Ok(written)
+    Ok(Written {
+        paths: written,
+        summaries,
+    })
+}
+
+/// Writes `path` atomically with `body`.
+fn put_file(
+    path: &Path,
+    body: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<(), BatchError> {
+    write_atomic(path, body).map_err(io(path))
+}
+
+/// variants.csv: one row per variant, posture and check.
+fn variant_rows(w: &mut dyn Write, checks: &[CheckRow]) -> std::io::Result<()> {
+    let header = [
+        "variant",
+        "posture",
+        "check",
+        "measured",
+        "applicable",
+        "passed",
+    ];
+    let mut out = CsvOut::new(w, &header)?;
+    for c in checks {
+        // Only finite numbers leave the tool: a value that is not defined (the equilibrium of an
+        // unstable variant) is an empty cell, read back as undefined by `merge`.
+        let measured = if c.measured.is_finite() {
+            c.measured.to_string()
+        } else {
+            String::new()
+        };
+        out.row(&[
+            &c.variant,
+            &c.posture,
+            &c.id,
+            &measured,
+            &c.applicable,
+            &c.passed,
+        ])?;
+    }
+    out.finish()
+}
+
+/// parameters.csv: one row per variant, posture and varied parameter.
+fn parameter_rows(w: &mut dyn Write, params: &[ParameterRow]) -> std::io::Result<()> {
+    let mut out = CsvOut::new(w, &["variant", "posture", "parameter", "value"])?;
+    for p in params {
+        out.row(&[&p.variant, &p.posture, &p.path, &p.value])?;
+    }
+    out.finish()
 }
 
 /// Writes one named file of the batch with the given body.
@@ -195,12 +236,7 @@ fn statistic(v: f64) -> String {
     }
 }
 
-fn write_summaries(
-    put: &mut Put<'_>,
-    checks: &[CheckRow],
-    params: &[ParameterRow],
-) -> Result<(), BatchError> {
-    let summaries = summarise(checks, params);
+fn write_summaries(put: &mut Put<'_>, summaries: &[Summary]) -> Result<(), BatchError> {
     put("summary.csv".into(), &|w| {
         let header = [
             "check",
@@ -214,7 +250,7 @@ fn write_summaries(
             "p95",
         ];
         let mut out = CsvOut::new(w, &header)?;
-        for s in &summaries {
+        for s in summaries {
             out.row(&[
                 &s.id,
                 &s.posture,
@@ -231,7 +267,7 @@ fn write_summaries(
     })?;
     put("sensitivity.csv".into(), &|w| {
         let mut out = CsvOut::new(w, &["check", "posture", "parameter", "correlation"])?;
-        for s in &summaries {
+        for s in summaries {
             for (p, r) in &s.correlations {
                 out.row(&[&s.id, &s.posture, p, &statistic(*r)])?;
             }
@@ -419,7 +455,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Vec<PathBuf>, BatchError> {
     }
     checks.sort_by_key(|c| c.variant);
     params.sort_by_key(|p| p.variant);
-    write(out, &first.plan, None, &checks, &params)
+    Ok(write(out, &first.plan, None, &checks, &params)?.paths)
 }
 
 /// Refuses a shard file that does not hold every variant of its shard (or holds others).

@@ -144,6 +144,22 @@ fn project(p: [f64; 3], step: Vector3<f64>) -> [f64; 3] {
     ]
 }
 
+/// The damped Gauss–Newton step of the system `a` δ = −Jᵀe. When the share sits on a bound and the step
+/// would push it through, the bound is active: the share stays and the step is solved in f0 and ζ alone
+/// (the full step, projected, is no descent direction there and stalls the search short of the minimum).
+fn damped_step(a: Matrix3<f64>, jte: Vector3<f64>, r: f64) -> Option<Vector3<f64>> {
+    let step = a.lu().solve(&(-jte))?;
+    let outward = (r >= 1.0 && step[2] > 0.0) || (r <= 0.0 && step[2] < 0.0);
+    if !outward {
+        return Some(step);
+    }
+    let reduced = a.fixed_view::<2, 2>(0, 0).into_owned();
+    let s = reduced
+        .lu()
+        .solve(&(-jte.fixed_rows::<2>(0).into_owned()))?;
+    Some(Vector3::new(s[0], s[1], 0.0))
+}
+
 /// Whether a step from `p` to `q` changes no parameter by more than 1e-9 (relative).
 fn settled(p: [f64; 3], q: [f64; 3]) -> bool {
     (0..3).all(|k| (q[k] - p[k]).abs() <= 1e-9 * p[k].abs().max(1e-3))
@@ -165,7 +181,7 @@ fn levenberg_marquardt(freqs: &[f64], data: &[C64], p0: [f64; 3]) -> [f64; 3] {
         for k in 0..3 {
             a[(k, k)] += lambda * jtj[(k, k)].max(f64::MIN_POSITIVE);
         }
-        let Some(step) = a.lu().solve(&(-jte)) else {
+        let Some(step) = damped_step(a, jte, p[2]) else {
             break;
         };
         let trial = project(p, step);
@@ -300,6 +316,28 @@ mod tests {
             "{fit:?}"
         );
         assert!(fit.residual < 1e-20, "{fit:?}");
+    }
+
+    #[test]
+    fn a_minimum_beyond_the_share_bound_is_found_on_it() {
+        // Data of a "body" with r = 1.1 (more than all its mass suspended): the admissible minimum lies
+        // on r = 1 and is the least squares in f0 and ζ there.
+        let freqs: Vec<f64> = (0..196).map(|i| 0.5 + 0.1 * i as f64).collect();
+        let data = curve(&freqs, [4.3, 0.2, 1.1]);
+        let fit = fit_1dof(&freqs, &data);
+        assert_eq!(fit.suspended_share, 1.0, "{fit:?}");
+        let p = [fit.f0_hz, fit.zeta, 1.0];
+        let c = fit_cost(&freqs, &data, p);
+        for k in 0..2 {
+            for sign in [-1.0, 1.0] {
+                let mut q = p;
+                q[k] += sign * 1e-6 * p[k];
+                assert!(
+                    fit_cost(&freqs, &data, q) >= c,
+                    "parameter {k} {sign}: {fit:?}"
+                );
+            }
+        }
     }
 
     #[test]

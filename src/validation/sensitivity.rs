@@ -302,7 +302,8 @@ pub struct Summary {
     pub correlations: Vec<(String, f64)>,
 }
 
-/// Per-check distributions (in the order the checks first appear).
+/// Per-check distributions (in the order the checks first appear), the checks in parallel: for a
+/// 10 000-variant study this ran on one core after the variants, a tenth of the batch's wall time.
 pub fn summarise(checks: &[CheckRow], params: &[ParameterRow]) -> Vec<Summary> {
     let mut keys: Vec<(&str, &str)> = Vec::new();
     for c in checks {
@@ -310,14 +311,15 @@ pub fn summarise(checks: &[CheckRow], params: &[ParameterRow]) -> Vec<Summary> {
             keys.push((c.id.as_str(), c.posture.as_str()));
         }
     }
-    let mut tables: HashMap<&str, Table> = HashMap::new();
-    keys.into_iter()
-        .map(|(id, posture)| {
-            let table = tables
-                .entry(posture)
-                .or_insert_with(|| Table::new(params, posture));
-            summary_of(checks, table, id, posture)
-        })
+    let mut postures: Vec<&str> = keys.iter().map(|k| k.1).collect();
+    postures.sort_unstable();
+    postures.dedup();
+    let tables: HashMap<&str, Table> = postures
+        .par_iter()
+        .map(|&posture| (posture, Table::new(params, posture)))
+        .collect();
+    keys.par_iter()
+        .map(|&(id, posture)| summary_of(checks, &tables[posture], id, posture))
         .collect()
 }
 

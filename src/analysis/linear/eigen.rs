@@ -201,7 +201,7 @@ pub fn decompose(lin: &LinearModel) -> Option<StateEigen> {
     let (q, t) = schur.unpack();
     let (u, t, pairs) = complex_schur(&q, &t)?;
     let y = triangular_eigenvectors(&t);
-    let mut v = u * y;
+    let mut v = times_upper(&u, &y);
     let mut lambda: Vec<C64> = (0..size).map(|i| t[(i, i)]).collect();
     let mut is_pair = vec![false; size];
     for &(p, c) in &pairs {
@@ -310,6 +310,20 @@ fn inverse_by_pairs(v: &DMatrix<C64>, pairs: &[(usize, usize)]) -> Option<DMatri
         }
     }
     Some(w)
+}
+
+/// U·Y for an upper-triangular Y, skipping the zeros below its diagonal (half the products of `u * y`).
+/// Each column is accumulated in the order nalgebra's product uses, and the skipped terms are exact
+/// zeros, so the result is the same.
+fn times_upper(u: &DMatrix<C64>, y: &DMatrix<C64>) -> DMatrix<C64> {
+    let mut v = DMatrix::zeros(u.nrows(), y.ncols());
+    for k in 0..y.ncols() {
+        let mut col = v.column_mut(k);
+        for j in 0..=k.min(u.ncols().saturating_sub(1)) {
+            col.axpy(y[(j, k)], &u.column(j), C64::new(1.0, 0.0));
+        }
+    }
+    v
 }
 
 /// Eigenvectors of an upper-triangular T by back-substitution; near-equal eigenvalues get a tiny
