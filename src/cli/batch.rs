@@ -59,10 +59,11 @@ pub fn run(paths: &[PathBuf], args: &BatchArgs, report: Option<&Path>) -> anyhow
         "--variants needs at least one --vary PATH=±PCT (e.g. --vary 'joints.*.stiffness=±20')"
     );
     let report = report.context("--variants needs --report DIR (where the batch files go)")?;
+    // Each variant is judged by `batch_checks` alone, so it carries only the sensors they read.
     let models = paths
         .iter()
-        .map(|p| Model::load(p).map_err(anyhow::Error::from))
-        .collect::<anyhow::Result<Vec<_>>>()?;
+        .map(|p| Model::load(p).map(|m| sensitivity::batch_model(&m)))
+        .collect::<Result<Vec<_>, _>>()?;
     let plan = Plan {
         variants,
         vary: args.vary.clone(),

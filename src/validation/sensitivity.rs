@@ -16,7 +16,7 @@ use crate::analysis::Linearised;
 use crate::batch::{Plan, Shard, Vary};
 use crate::mechanics::System;
 use crate::model::parameters::{self, Parameter};
-use crate::model::{InputId, Model};
+use crate::model::{InputId, Model, QuantityId};
 
 /// Why a batch cannot be set up.
 #[derive(Debug, Clone, thiserror::Error)]
@@ -441,6 +441,18 @@ pub fn batch_grid() -> Vec<f64> {
     (0..n)
         .map(|i| 0.5 * (20.0f64 / 0.5).powf(i as f64 / (n - 1) as f64))
         .collect()
+}
+
+/// `model` with only the sensors [`batch_checks`] read (T_head_z's). A sensor is an output point and
+/// changes no dynamics; each one left out is three rows fewer in every variant's linearisation and FRF (the
+/// occupant's nine sensors were two thirds of the modal product's columns). A model with actuators keeps
+/// every sensor: its controllers read them by index.
+pub fn batch_model(model: &Model) -> Model {
+    let mut m = model.clone();
+    if m.actuators.is_empty() {
+        m.sensors.retain(|s| s.name == QuantityId::T_HEAD_Z.at);
+    }
+    m
 }
 
 /// The checks of `seatdyn validate` on `freqs` (input `seat:z` only): what each variant is judged by.
