@@ -206,6 +206,35 @@ fn levenberg_marquardt(freqs: &[f64], data: &[C64], p0: [f64; 3]) -> [f64; 3] {
     p
 }
 
+/// Σ|h|², Σh and Σ h d̄ of the suspended response h at natural frequency `f0` over `fs`, for each damping
+/// ratio of `zetas`. The damping ratios are the inner loop, each with its own sums taken in the order of
+/// the frequencies: independent lanes, so the divisions vectorise.
+fn suspended_sums<const N: usize>(
+    f0: f64,
+    zetas: &[f64; N],
+    fs: &[f64],
+    ds: &[C64],
+) -> [(f64, C64, C64); N] {
+    let (mut hh, mut shr, mut shi, mut hdr, mut hdi) =
+        ([0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N]);
+    for (&f, d) in fs.iter().zip(ds) {
+        let s = f / f0;
+        let s2 = s * s;
+        for j in 0..N {
+            // `suspended_at(s, ζ)` written out in reals, the same operations in the same order.
+            let zs = 2.0 * zetas[j] * s;
+            let inv = 1.0 / ((1.0 - s2) * (1.0 - s2) + zs * zs);
+            let (re, im) = ((1.0 - s2 + zs * zs) * inv, -zs * s2 * inv);
+            hh[j] += re * re + im * im;
+            shr[j] += re;
+            shi[j] += im;
+            hdr[j] += re * d.re + im * d.im;
+            hdi[j] += im * d.re - re * d.im;
+        }
+    }
+    std::array::from_fn(|j| (hh[j], C64::new(shr[j], shi[j]), C64::new(hdr[j], hdi[j])))
+}
+
 /// The coarse grid's best (f0, ζ, r) on about 40 of the frequencies: f0 1–20 Hz, ζ 0.1–1.5, r 0.2–1.
 /// It only picks the local search's start.
 fn coarse_start(freqs: &[f64], data: &[C64]) -> [f64; 3] {
@@ -220,27 +249,16 @@ fn coarse_start(freqs: &[f64], data: &[C64]) -> [f64; 3] {
     let sum_dd: f64 = ds.iter().map(|d| d.norm_sqr()).sum();
     let n = ds.len() as f64;
     let mut best = ([5.0, 0.5, 0.8], f64::INFINITY);
-    let mut s = vec![0.0; fs.len()];
+    let zetas: [f64; 15] = std::array::from_fn(|j| 0.1 * (j + 1) as f64);
     for i in 1..=20 {
         let f0 = i as f64;
-        for (s, &f) in s.iter_mut().zip(&fs) {
-            *s = f / f0;
-        }
-        for j in 1..=15 {
-            let zeta = 0.1 * j as f64;
-            // With u = (1 − r)/A₀ and v = r/A₀ the residual is u + v h − d, so Σ|u + v h − d|² needs only
-            // Σ|h|², Σh and Σ h d̄ of the suspended response, which does not depend on the share: the five
-            // shares cost nothing beyond them.
-            let (mut hh, mut sh, mut hd) = (0.0, C64::new(0.0, 0.0), C64::new(0.0, 0.0));
-            for (&s, d) in s.iter().zip(&ds) {
-                let h = suspended_at(s, zeta);
-                hh += h.norm_sqr();
-                sh += h;
-                hd += h * d.conj();
-            }
+        let sums = suspended_sums(f0, &zetas, &fs, &ds);
+        for (&zeta, &(hh, sh, hd)) in zetas.iter().zip(&sums) {
             let h05 = suspended(0.5, f0, zeta);
             for k in 1..=5 {
                 let r = 0.2 * k as f64;
+                // With u = (1 − r)/A₀ and v = r/A₀ the residual is u + v h − d, so Σ|u + v h − d|² needs
+                // only Σ|h|², Σh and Σ h d̄ of the suspended response, which do not depend on the share.
                 let inv = C64::new(1.0, 0.0) / with_share(h05, r);
                 let (u, v) = (inv * (1.0 - r), inv * r);
                 let c = v.norm_sqr() * hh + u.norm_sqr() * n - 2.0 * dot(u, sum_d)
