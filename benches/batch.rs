@@ -22,7 +22,8 @@ fn main() {
 
 fn setup() -> (Vec<Model>, Plan) {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("postures/normal-no-backrest.yaml");
-    let model = Model::load(&path).expect("the shipped posture loads");
+    // As `seatdyn validate --variants` runs it: with only the sensors the checks read.
+    let model = sensitivity::batch_model(&Model::load(&path).expect("the shipped posture loads"));
     let vary = ["joints.*", "couplings.*"]
         .iter()
         .map(|p| Vary {

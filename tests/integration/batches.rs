@@ -249,3 +249,27 @@ fn merge_refuses_shards_edited_after_they_were_written() {
     std::fs::write(&file, original).unwrap();
     variants::merge(&parts, &tmp.path().join("merged")).unwrap();
 }
+
+#[test]
+fn variants_with_only_the_checked_sensors_are_judged_the_same() {
+    // The batch drops the sensors its checks do not read (sensitivity::batch_model); the checks of a
+    // study must be what they are with every sensor kept, value for value.
+    let full = vec![model(EXAMPLE)];
+    let trimmed = vec![sensitivity::batch_model(&full[0])];
+    assert!(trimmed[0].sensors.len() < full[0].sensors.len());
+    assert!(trimmed[0].sensors.iter().all(|s| s.name == "head"));
+    let p = plan(4, &["joints.*.stiffness=±20", "couplings.*.damping=±20"]);
+    let (a, _) = sensitivity::rows(&run(&full, &p, Shard::ALL));
+    let (b, _) = sensitivity::rows(&run(&trimmed, &p, Shard::ALL));
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(&b) {
+        assert_eq!((x.id.as_str(), x.passed), (y.id.as_str(), y.passed));
+        assert!(
+            x.measured == y.measured || (x.measured.is_nan() && y.measured.is_nan()),
+            "{}: {} vs {}",
+            x.id,
+            x.measured,
+            y.measured
+        );
+    }
+}
