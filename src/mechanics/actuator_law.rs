@@ -10,8 +10,9 @@ use nalgebra::Vector2;
 
 use super::evaluation::{Ends, Evaluation, ForceElement};
 use super::system::{ResolvedEnd, System};
+use super::wrenches;
 use crate::model::actuator::{Actuator, Controller, Measure, Signal};
-use crate::model::kinematics::{partial, Coordinates, FrameMotion};
+use crate::model::kinematics::{Coordinates, FrameMotion};
 use crate::model::{CouplingEnd, Direction};
 use crate::planar::{perp, Planar, Real};
 
@@ -145,18 +146,14 @@ pub fn semi_active<T: Real>(v_abs: T, v_rel: T, c_sky: f64, c_min: f64, c_max: f
 }
 
 /// Adds the generalised forces of F (on a along +n, on b along −n) to `out`; F is also recorded.
-pub fn apply<T: Real>(sys: &System, act: &Actuator, ends: &Ends<T>, f: T, out: &mut Evaluation<T>) {
+pub fn apply<T: Real>(act: &Actuator, ends: &Ends<T>, f: T, out: &mut Evaluation<T>) {
     let on_a = ends.n * f;
-    for &(j, lever) in &sys.levers[act.a.body] {
-        let (jp, _) = partial(lever, ends.pa, &out.frames);
-        out.residual[j] -= on_a.dot(&jp);
-    }
+    // The residual carries the forces with the opposite sign (r = inertia − applied).
+    let (frames, zero) = (&out.frames, T::zero());
+    wrenches::add(&mut out.wrenches, frames, act.a.body, ends.pa, -on_a, zero);
     match resolved_end(act) {
         ResolvedEnd::Body { body, .. } => {
-            for &(j, lever) in &sys.levers[body] {
-                let (jp, _) = partial(lever, ends.pb, &out.frames);
-                out.residual[j] += on_a.dot(&jp);
-            }
+            wrenches::add(&mut out.wrenches, frames, body, ends.pb, on_a, zero);
         }
         ResolvedEnd::Support { support, .. } => out.support_forces[support] += on_a,
     }
@@ -180,6 +177,6 @@ impl ForceElement for Actuator {
         out: &mut Evaluation<T>,
     ) {
         let f = force(sys, self, c, ends, &out.frames, &mut out.residual);
-        apply(sys, self, ends, f, out);
+        apply(self, ends, f, out);
     }
 }

@@ -8,10 +8,11 @@ use super::dual::{seeded, Dual};
 use super::evaluation::{Evaluation, InputMotion};
 use super::forces::{ContactLaw, SpringSlot, SpringTerm};
 use super::system::{ResolvedCoupling, ResolvedEnd, System};
+use super::wrenches::tree_links;
 use super::{spring_law, MechanicsError};
 use crate::model::kinematics::{forward, levers, Coordinates, FrameMotion};
-use crate::model::{CouplingEnd, Model, Preload};
-use crate::planar::to_array;
+use crate::model::{CouplingEnd, Direction, Model, Preload};
+use crate::planar::{to_array, Rot2};
 
 /// The largest plausible spring deflection of a seated body (m): tissue compresses centimetres; a metre
 /// is already beyond any body.
@@ -22,14 +23,30 @@ pub const MAX_PLAUSIBLE_DEFLECTION_RAD: f64 = std::f64::consts::PI;
 /// Newton iterations allowed for `preload: free`.
 const MAX_NEWTON: usize = 100;
 
+/// R(pitch) of every support frame whose channel cannot pitch (no pitch input drives it), else None.
+fn fixed_rotations(model: &Model) -> Vec<Option<Rot2>> {
+    let pitches = |channel: usize| {
+        model
+            .inputs
+            .iter()
+            .any(|i| i.channel == channel && i.direction == Direction::Pitch)
+    };
+    model
+        .supports
+        .iter()
+        .map(|s| (!pitches(s.channel)).then(|| Rot2::new(s.frame.pitch)))
+        .collect()
+}
+
 impl System {
     /// Resolves the model's couplings, places the spring rest positions and solves the static equilibrium.
     pub fn new(model: Model) -> Result<System, MechanicsError> {
-        let levers = levers(&model);
+        let tree = tree_links(&model, &levers(&model));
         let mut sys = System {
             joint_rest: Vec::new(),
             couplings: Vec::new(),
-            levers,
+            tree,
+            fixed_rotations: fixed_rotations(&model),
             equilibrium: model.posture.clone(),
             model,
         };

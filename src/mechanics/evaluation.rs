@@ -5,6 +5,7 @@
 use nalgebra::Vector2;
 
 use super::system::System;
+use super::wrenches::BodyWrench;
 use crate::model::kinematics::{Coordinates, FrameMotion};
 use crate::planar::{Real, Rot2};
 
@@ -63,6 +64,9 @@ pub struct Evaluation<T: Real> {
     pub channels: Vec<[[T; 3]; 2]>,
     /// Every support frame as its channel moves it, in `model.supports` order.
     pub supports: Vec<SupportMotion<T>>,
+    /// The forces on every body, collected for one backward pass over the tree (scratch: after the
+    /// evaluation each holds its subtree's wrench).
+    pub wrenches: Vec<BodyWrench<T>>,
 }
 
 /// A support frame moved by its channel at one evaluation: each support's two rotations once per

@@ -14,7 +14,8 @@ use super::evaluation::{
 };
 use super::spring_law::elastic_force;
 use super::system::{ResolvedEnd, System};
-use crate::model::kinematics::{forward, partial, Coordinates, FrameMotion};
+use super::wrenches::{self, BodyWrench};
+use crate::model::kinematics::{forward, Coordinates, FrameMotion};
 use crate::model::Spring;
 use crate::planar::{constant, perp, to_array, xz, Pose2, Real, Rot2};
 
@@ -220,6 +221,8 @@ impl System {
         out.support_forces
             .resize(model.supports.len(), Vector2::zeros());
         out.couplings.clear();
+        out.wrenches.clear();
+        out.wrenches.resize(model.bodies.len(), BodyWrench::zero());
         self.inertia_and_gravity(out);
         for (s, rest) in model.joint_springs.iter().zip(&self.joint_rest) {
             let cd = T::cst(s.spring.damping);
@@ -232,6 +235,12 @@ impl System {
             out.couplings.push(state);
         }
         self.actuators(c, out);
+        wrenches::project(
+            &self.tree,
+            &out.frames,
+            &mut out.wrenches,
+            &mut out.residual,
+        );
     }
 
     /// The force elements' (actuators') forces and their internal state equations, through
@@ -283,10 +292,7 @@ impl System {
             let (pc, _, ac) = out.frames[b].point(body.com);
             let force = (ac + g) * T::cst(body.mass);
             let moment = out.frames[b].alpha * T::cst(body.iyy);
-            for &(j, lever) in &self.levers[b] {
-                let (jp, jt) = partial(lever, pc, &out.frames);
-                out.residual[j] += force.dot(&jp) + moment * jt;
-            }
+            wrenches::add(&mut out.wrenches, &out.frames, b, pc, force, moment);
         }
     }
 
@@ -305,15 +311,21 @@ impl System {
             channels[input.channel][1][input.direction.index()] = inp.ud[i];
         }
         supports.clear();
-        supports.extend(self.model.supports.iter().map(|s| {
+        let fixed = self.fixed_rotations.iter();
+        supports.extend(self.model.supports.iter().zip(fixed).map(|(s, fixed)| {
             let [u, ud] = channels[s.channel];
             let theta = T::cst(s.frame.pitch) + u[2];
+            // A channel without a pitch input keeps u[2] = 0: R(0) is exactly the identity.
+            let (turn, rot) = match fixed {
+                Some(r) => (Rot2::from_sin_cos((T::zero(), T::one())), cst_rot(*r)),
+                None => (Rot2::new(u[2]), Rot2::new(theta)),
+            };
             SupportMotion {
                 u,
                 ud,
-                turn: Rot2::new(u[2]),
+                turn,
                 theta,
-                rot: Rot2::new(theta),
+                rot,
             }
         }));
     }
@@ -406,21 +418,18 @@ impl System {
                 out.residual[s.dof] += fs - f;
             }
         }
-        for &(j, lever) in &self.levers[spec.a.body] {
-            let (jp, jt) = partial(lever, pa, &out.frames);
-            out.residual[j] += fnorm * n.dot(&jp) + fshear * t.dot(&jp) + moment * jt;
-        }
+        // δn = n·d and δt = t·d with d = pa − pb: the a end sees the force f n + f t; the b end its opposite
+        // at pb and, as n and t turn with b (∂n/∂θ_b = perp(n)), the moment f perp(n)·d + f perp(t)·d.
+        let on_a = n * fnorm + t * fshear;
+        let a_body = spec.a.body;
+        wrenches::add(&mut out.wrenches, &out.frames, a_body, pa, on_a, moment);
         match resolved.end {
             ResolvedEnd::Body { body, .. } => {
-                for &(j, lever) in &self.levers[body] {
-                    let (jp, jt) = partial(lever, b.p, &out.frames);
-                    out.residual[j] += fnorm * (perp(n).dot(&d) * jt - n.dot(&jp))
-                        + fshear * (perp(t).dot(&d) * jt - t.dot(&jp))
-                        - moment * jt;
-                }
+                let turn = fnorm * perp(n).dot(&d) + fshear * perp(t).dot(&d) - moment;
+                wrenches::add(&mut out.wrenches, &out.frames, body, b.p, -on_a, turn);
             }
             ResolvedEnd::Support { support, .. } => {
-                out.support_forces[support] -= n * fnorm + t * fshear;
+                out.support_forces[support] -= on_a;
             }
         }
         CouplingState {
@@ -437,6 +446,12 @@ impl System {
             series_rate: [0, 1].map(|k| spec.series[k].map_or(T::zero(), |s| c.qd[s.dof])),
         }
     }
+}
+
+/// A rotation of constants in the scalar `T`.
+fn cst_rot<T: Real>(r: Rot2) -> Rot2<T> {
+    let (s, c) = r.sin_cos();
+    Rot2::from_sin_cos((T::cst(s), T::cst(c)))
 }
 
 /// A unilateral contact's normal force, shear and moment from its laws' `fnorm`, `fshear`, `moment`.

@@ -18,6 +18,7 @@ pub mod load;
 pub mod spring_law;
 pub mod system;
 pub mod tangent;
+pub mod wrenches;
 
 pub use crate::model::kinematics::Coordinates;
 pub use error::MechanicsError;

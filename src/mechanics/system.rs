@@ -7,8 +7,9 @@
 //! solved) is in [`super::equilibrium`], which evaluates those equations. The imports run one way:
 //! equilibrium → forces → system.
 
-use crate::model::kinematics::Lever;
+use super::wrenches::TreeLink;
 use crate::model::Model;
+use crate::planar::Rot2;
 
 /// A coupling's `b` end resolved to a frame: the support or body it is fixed in, and its point in that
 /// frame (the posture file may leave the point out; it is then where the `a` point is in the posture).
@@ -47,8 +48,11 @@ pub struct ResolvedCoupling {
 pub struct System {
     /// The validated model.
     pub model: Model,
-    /// For each body, the coordinates that move it and how.
-    pub(crate) levers: Vec<Vec<(usize, Lever)>>,
+    /// For each body, its parent and its own joint's coordinates (the residual's backward pass).
+    pub(crate) tree: Vec<TreeLink>,
+    /// For each support whose channel has no pitch input, its frame's fixed rotation R(pitch): the
+    /// evaluation then needs no `sin_cos` for it (a third of them on chain14).
+    pub(crate) fixed_rotations: Vec<Option<Rot2>>,
     /// Couplings, resolved (same order as `model.couplings`).
     pub couplings: Vec<ResolvedCoupling>,
     /// Rest positions of the joint springs (same order as `model.joint_springs`; m or rad).
