@@ -67,11 +67,89 @@ impl Real for f64 {
         self
     }
     fn sin_cos(self) -> (Self, Self) {
-        f64::sin_cos(self)
+        sin_cos(self)
     }
     fn tanh(self) -> Self {
         f64::tanh(self)
     }
+}
+
+/// Up to this |x| (rad) the one-step reduction below is accurate to ~1e-25 absolute; beyond, and within
+/// 1e-8 of a multiple of π/2 (where that absolute error would exceed an ulp of the small sine or cosine),
+/// `f64::sin_cos` is used.
+const REDUCED_RANGE: f64 = 64.0;
+
+/// (sin x, cos x) within one ulp, without the library call: every body rotation of every evaluation takes
+/// one, and libm's `sincos` (argument checks, rounding-mode save and restore) was a seventh of a time
+/// step. x is reduced by the nearest multiple n of π/2 (π/2 split as in fdlibm: n·PIO2_1 is exact, and the
+/// reduced argument keeps the rounding error of its last subtraction as a correction term), then the
+/// minimax polynomials of fdlibm's `k_sin.c` and `k_cos.c` (Sun Microsystems 1993; error below 2⁻⁵⁸ on
+/// [−π/4, π/4]) give sin and cos of the reduced argument, and the quadrant n mod 4 places them. Agrees
+/// with `f64::sin_cos` to one ulp (tests below); see [`REDUCED_RANGE`] for where `f64::sin_cos` is used.
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    // π/2 = PIO2_1 + PIO2_1T: PIO2_1 holds its first 33 bits, so n·PIO2_1 is exact.
+    const INV_PIO2: f64 = 6.366_197_723_675_813_824_33e-1;
+    const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
+    const PIO2_1T: f64 = 6.077_100_506_506_192_249_32e-11;
+    if x.abs() <= std::f64::consts::FRAC_PI_4 {
+        return (kernel_sin(x, 0.0), kernel_cos(x, 0.0));
+    }
+    if !(x.abs() < REDUCED_RANGE) {
+        return f64::sin_cos(x);
+    }
+    // Round to the nearest integer by adding and removing 1.5·2⁵² (exact below 2⁵¹; `f64::round` is a
+    // library call on the baseline x86-64 target).
+    const ROUNDER: f64 = 6_755_399_441_055_744.0;
+    let n = (x * INV_PIO2 + ROUNDER) - ROUNDER;
+    let (r, w) = (x - n * PIO2_1, n * PIO2_1T);
+    let y0 = r - w;
+    if n != 0.0 && y0.abs() < 1e-8 {
+        return f64::sin_cos(x);
+    }
+    let y1 = (r - y0) - w; // what y0 lost to rounding: the reduced argument is y0 + y1
+    let (s, c) = (kernel_sin(y0, y1), kernel_cos(y0, y1));
+    match (n as i64) & 3 {
+        0 => (s, c),
+        1 => (c, -s),
+        2 => (-s, -c),
+        _ => (-c, s),
+    }
+}
+
+/// sin(x + y) for |x| ≤ π/4 and |y| a rounding error of x (fdlibm's degree-13 odd polynomial).
+fn kernel_sin(x: f64, y: f64) -> f64 {
+    const S: [f64; 6] = [
+        -1.666_666_666_666_663_243_48e-1,
+        8.333_333_333_322_489_461_24e-3,
+        -1.984_126_982_985_794_931_34e-4,
+        2.755_731_370_707_006_767_89e-6,
+        -2.505_076_025_340_686_341_95e-8,
+        1.589_690_995_211_550_102_21e-10,
+    ];
+    let z = x * x;
+    let v = z * x;
+    let r = S[1] + z * (S[2] + z * (S[3] + z * (S[4] + z * S[5])));
+    // sin(x + y) ≈ sin x + cos x · y, with cos x ≈ 1 − z/2 at the size of y.
+    x - ((z * (0.5 * y - v * r) - y) - v * S[0])
+}
+
+/// cos(x + y) for |x| ≤ π/4 (fdlibm's degree-14 even polynomial), 1 − z/2 summed with its rounding error
+/// kept so that the result is within an ulp also where cos is near 1/√2.
+fn kernel_cos(x: f64, y: f64) -> f64 {
+    const C: [f64; 6] = [
+        4.166_666_666_666_660_190_37e-2,
+        -1.388_888_888_887_410_957_49e-3,
+        2.480_158_728_947_672_941_78e-5,
+        -2.755_731_435_139_066_330_35e-7,
+        2.087_572_321_298_174_827_90e-9,
+        -1.135_964_755_778_819_482_65e-11,
+    ];
+    let z = x * x;
+    let r = z * (C[0] + z * (C[1] + z * (C[2] + z * (C[3] + z * (C[4] + z * C[5])))));
+    let hz = 0.5 * z;
+    let w = 1.0 - hz;
+    // cos(x + y) ≈ cos x − sin x · y, with sin x ≈ x at the size of y.
+    w + (((1.0 - w) - hz) + (z * r - x * y))
 }
 
 /// Named access to the components of a planar vector: x forward, z up.
@@ -231,6 +309,42 @@ impl<T: Real> Pose2<T> {
 
 #[cfg(test)]
 mod tests {
+
+    /// The distance of `a` from `b` in units in the last place of `b`.
+    fn ulps(a: f64, b: f64) -> f64 {
+        let ulp = f64::from_bits(b.abs().to_bits() + 1) - b.abs();
+        (a - b).abs() / ulp.max(f64::MIN_POSITIVE)
+    }
+
+    /// The polynomial sin_cos is within one ulp of libm's on a dense grid of [−64, 64] rad and at the
+    /// multiples of π/4 around which the reduction and the quadrants switch; it falls back to libm
+    /// beyond the range, at infinity and NaN.
+    #[test]
+    fn sin_cos_is_within_an_ulp_of_libm() {
+        let mut points: Vec<f64> = (-640_000..=640_000)
+            .map(|k| k as f64 * 1e-4 + 1.3e-6)
+            .collect();
+        for k in -81..=81 {
+            let x = k as f64 * std::f64::consts::FRAC_PI_4;
+            points.extend([x, x.next_up(), x.next_down(), x + 1e-7, x - 1e-7]);
+        }
+        points.extend([0.0, -0.0, 1e-300, -1e-20, 1e-9, 0.1, 1e3, -1e7, 1e300]);
+        let (mut worst, mut equal) = (0.0_f64, 0usize);
+        for &x in &points {
+            let (s, c) = sin_cos(x);
+            let (s0, c0) = x.sin_cos();
+            worst = worst.max(ulps(s, s0)).max(ulps(c, c0));
+            equal += usize::from(s == s0 && c == c0);
+        }
+        assert!(worst <= 1.0, "worst {worst} ulp");
+        assert!(
+            equal * 10 > points.len() * 9,
+            "{equal} of {} identical",
+            points.len()
+        );
+        assert!(sin_cos(f64::NAN).0.is_nan() && sin_cos(f64::INFINITY).1.is_nan());
+        assert_eq!(sin_cos(-0.0).0.to_bits(), (-0.0f64).to_bits());
+    }
     use super::*;
 
     #[test]

@@ -42,7 +42,7 @@ impl Real for Dual {
         self.re
     }
     fn sin_cos(self) -> (Self, Self) {
-        let (s, c) = self.re.sin_cos();
+        let (s, c) = crate::planar::sin_cos(self.re);
         (
             Dual {
                 re: s,

@@ -47,6 +47,12 @@ impl System {
             couplings: Vec::new(),
             tree,
             fixed_rotations: fixed_rotations(&model),
+            frame_rotations: model.supports.iter().map(|s| s.frame.rotation()).collect(),
+            b_pitch_rotations: model
+                .couplings
+                .iter()
+                .map(|c| Rot2::new(c.b_pitch))
+                .collect(),
             equilibrium: model.posture.clone(),
             model,
         };

@@ -53,6 +53,12 @@ pub struct System {
     /// For each support whose channel has no pitch input, its frame's fixed rotation R(pitch): the
     /// evaluation then needs no `sin_cos` for it (a third of them on chain14).
     pub(crate) fixed_rotations: Vec<Option<Rot2>>,
+    /// Every support frame's rest rotation R(pitch), which places its coupling points (a `sin_cos` per
+    /// support-side coupling end and evaluation otherwise).
+    pub(crate) frame_rotations: Vec<Rot2>,
+    /// Every coupling's R(b_pitch): its inclined frame's axes are b's turned by it (angle addition, not a
+    /// `sin_cos` per evaluation).
+    pub(crate) b_pitch_rotations: Vec<Rot2>,
     /// Couplings, resolved (same order as `model.couplings`).
     pub couplings: Vec<ResolvedCoupling>,
     /// Rest positions of the joint springs (same order as `model.joint_springs`; m or rad).

@@ -11,7 +11,7 @@
 use std::f64::consts::PI;
 
 use super::{Axle, RideError, RoadLoad, SensorResult};
-use crate::analysis::time::integrator::{simulate_streaming, SimulationOptions};
+use crate::analysis::time::integrator::{simulate_observed, SimulationOptions};
 use crate::analysis::time::trajectory::Sample;
 use crate::analysis::LinearModel;
 use crate::exposure::{MetricsAccumulator, WeightingFilter};
@@ -238,7 +238,7 @@ pub fn ride(
     let mut load_sq = vec![0.0; supports.len()];
     let mut k = 0usize;
     let mut count = 0usize;
-    simulate_streaming(sys, &input, &sim, &mut |_| {}, &mut |sample| {
+    simulate_observed(sys, &input, &sim, &mut |_| {}, &mut |sample| {
         let evaluated = k > first || (first == 0 && k == 0);
         for ((filter, metrics, sq), &(s, d)) in meters.iter_mut().zip(&channels) {
             let a = sample.sensor_accelerations[s][d.index()];
@@ -258,7 +258,7 @@ pub fn ride(
         }
         count += usize::from(evaluated);
         k += 1;
-        observe(&sample);
+        observe(sample);
         Ok(())
     })?;
     let sensors = sensor_results(sys, &meters, &channels, count);

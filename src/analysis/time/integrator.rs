@@ -147,9 +147,58 @@ struct RunData {
     udd: Vec<f64>,
     /// Reused storage of the step, so that a step allocates nothing.
     scratch: Scratch,
-    /// q̈ₙ₋₁ and hₙ₋₁ of the last step taken (None before the first): Newton starts from the linear
-    /// extrapolation of q̈, which leaves less residual for it to remove than q̈ₙ does.
-    previous: Option<(DVector<f64>, f64)>,
+    /// q̈ at the last two step starts: Newton starts from the extrapolation of q̈.
+    history: History,
+}
+
+/// q̈ₙ₋₁, q̈ₙ₋₂ and the lengths of the steps that followed them, newest first (`len` of them known).
+/// Newton starts from the quadratic extrapolation of q̈ through them and q̈ₙ (linear while only one is
+/// known): on a smooth response its error is third order in h, against second order for the linear one,
+/// so the iterate starts closer and a stale iteration matrix converges in fewer evaluations.
+struct History {
+    qdd: [DVector<f64>; 2],
+    h: [f64; 2],
+    len: usize,
+}
+
+impl History {
+    fn new(n: usize) -> Self {
+        History {
+            qdd: [DVector::zeros(n), DVector::zeros(n)],
+            h: [0.0; 2],
+            len: 0,
+        }
+    }
+
+    /// Overwrites `x` (holding q̈ₙ) with its Lagrange extrapolation to a step of length h.
+    fn extrapolate(&self, x: &mut DVector<f64>, h: f64) {
+        match self.len {
+            0 => {}
+            1 => {
+                let slope = h / self.h[0];
+                x.zip_apply(&self.qdd[0], |x, p| *x += (*x - p) * slope);
+            }
+            _ => {
+                // Nodes at 0, −h₁ and −(h₁ + h₂) relative to tₙ, evaluated at +h (3, −3, 1 for equal steps).
+                let (h1, h2) = (self.h[0], self.h[1]);
+                let l0 = (h + h1) * (h + h1 + h2) / (h1 * (h1 + h2));
+                let l1 = -h * (h + h1 + h2) / (h1 * h2);
+                let l2 = h * (h + h1) / ((h1 + h2) * h2);
+                x.zip_zip_apply(&self.qdd[0], &self.qdd[1], |x, p, pp| {
+                    *x = l0 * *x + l1 * p + l2 * pp
+                });
+            }
+        }
+    }
+
+    /// After a step of length h from the state whose q̈ was `old` (which is left holding stale data).
+    fn push(&mut self, old: &mut DVector<f64>, h: f64) {
+        let [a, b] = &mut self.qdd;
+        std::mem::swap(a, b);
+        std::mem::swap(a, old);
+        self.h = [h, self.h[0]];
+        self.len = (self.len + 1).min(2);
+    }
 }
 
 /// The vectors a step reuses: the known parts of the update, the iterate, the Newton correction, and
@@ -255,34 +304,25 @@ pub fn simulate_streaming(
     progress: &mut dyn FnMut(f64),
     sink: &mut dyn FnMut(Sample) -> Result<(), SimulationError>,
 ) -> Result<(), SimulationError> {
+    simulate_observed(sys, input, opts, progress, &mut |s| sink(s.clone()))
+}
+
+/// The same, lending each output sample to `sink`: one sample buffer is refilled in place, so a run
+/// whose sink keeps nothing (a ride's weighting filters and metrics) allocates nothing per step.
+pub fn simulate_observed(
+    sys: &System,
+    input: InputFn,
+    opts: &SimulationOptions,
+    progress: &mut dyn FnMut(f64),
+    sink: &mut dyn FnMut(&Sample) -> Result<(), SimulationError>,
+) -> Result<(), SimulationError> {
     check(opts)?;
-    let n = sys.model.ndof();
-    let m = sys.model.inputs.len();
-    let mut st = Stepper {
-        sys,
-        input,
-        opts: *opts,
-        c: Coefficients::new(opts.rho_inf),
-        d: RunData {
-            q: DVector::from_column_slice(&sys.equilibrium),
-            v: DVector::zeros(n),
-            qdd: DVector::zeros(n),
-            a: DVector::zeros(n),
-            lu: None,
-            lu_h: 0.0,
-            since_refresh: 0,
-            contacts: Vec::new(),
-            eval: Evaluation::default(),
-            u: vec![0.0; m],
-            ud: vec![0.0; m],
-            udd: vec![0.0; m],
-            scratch: Scratch::new(n, m),
-            previous: None,
-        },
-    };
+    let mut st = Stepper::new(sys, input, opts);
     st.initial_acceleration()?;
     let steps = (opts.duration / opts.dt).round() as usize;
-    sink(st.sample(0.0, true))?;
+    let mut sample = Sample::default();
+    st.sample_into(0.0, true, &mut sample);
+    sink(&sample)?;
     if let Some(tol) = opts.adaptive {
         return adaptive(&mut st, sink, tol, steps, progress);
     }
@@ -290,7 +330,8 @@ pub fn simulate_streaming(
         let t = k as f64 * opts.dt;
         st.advance(t, opts.dt)?;
         if k % opts.output_every == 0 {
-            sink(st.sample(t, false))?;
+            st.sample_into(t, false, &mut sample);
+            sink(&sample)?;
             progress(t);
         }
     }
@@ -314,7 +355,7 @@ pub const MIN_ADAPTIVE_TOLERANCE: f64 = 1e-12;
 /// `tol` is redone smaller; the next step grows or shrinks by the usual (1/err)^(1/3) rule.
 fn adaptive(
     st: &mut Stepper,
-    sink: &mut dyn FnMut(Sample) -> Result<(), SimulationError>,
+    sink: &mut dyn FnMut(&Sample) -> Result<(), SimulationError>,
     tol: f64,
     outputs: usize,
     progress: &mut dyn FnMut(f64),
@@ -323,6 +364,7 @@ fn adaptive(
     let c = st.c;
     let mut h = dt_out;
     let mut t = 0.0;
+    let mut sample = Sample::default();
     let max_steps = MAX_ADAPTIVE_STEPS_PER_OUTPUT * (outputs as u64).max(1);
     let mut steps = 0u64;
     for k in 1..=outputs / st.opts.output_every {
@@ -355,7 +397,8 @@ fn adaptive(
             h = (h_try * (0.9 * err.max(1e-12).powf(-1.0 / 3.0)).min(2.0)).min(dt_out);
         }
         t = t_out;
-        sink(st.sample(t, false))?;
+        st.sample_into(t, false, &mut sample);
+        sink(&sample)?;
         progress(t);
     }
     Ok(())
@@ -386,6 +429,36 @@ fn check(o: &SimulationOptions) -> Result<(), SimulationError> {
         }
     }
     Ok(())
+}
+
+impl<'a> Stepper<'a> {
+    /// A run of `sys` from its static equilibrium at rest.
+    fn new(sys: &'a System, input: InputFn<'a>, opts: &SimulationOptions) -> Self {
+        let n = sys.model.ndof();
+        let m = sys.model.inputs.len();
+        Stepper {
+            sys,
+            input,
+            opts: *opts,
+            c: Coefficients::new(opts.rho_inf),
+            d: RunData {
+                q: DVector::from_column_slice(&sys.equilibrium),
+                v: DVector::zeros(n),
+                qdd: DVector::zeros(n),
+                a: DVector::zeros(n),
+                lu: None,
+                lu_h: 0.0,
+                since_refresh: 0,
+                contacts: Vec::new(),
+                eval: Evaluation::default(),
+                u: vec![0.0; m],
+                ud: vec![0.0; m],
+                udd: vec![0.0; m],
+                scratch: Scratch::new(n, m),
+                history: History::new(n),
+            },
+        }
+    }
 }
 
 impl Stepper<'_> {
@@ -599,10 +672,7 @@ impl Stepper<'_> {
                 self.d.v[i] + self.d.a[i] * (h * (1.0 - c.gamma)) + a_known * (h * c.gamma);
         }
         w.qdd.copy_from(&self.d.qdd);
-        if let Some((prev, h_prev)) = &self.d.previous {
-            let slope = h / h_prev;
-            w.qdd.zip_apply(prev, |x, p| *x += (*x - p) * slope);
-        }
+        self.d.history.extrapolate(&mut w.qdd, h);
         let tol = self.opts.tolerance * self.weight();
         let mut last = f64::INFINITY;
         for iter in 0..self.opts.max_iterations {
@@ -657,49 +727,48 @@ impl Stepper<'_> {
             .zip_zip_apply(&w.a_known, &w.qdd, |a, k, x| *a = k + x * a_gain);
         self.d.q.copy_from(&w.q);
         self.d.v.copy_from(&w.v);
-        let (prev, h_prev) = self
-            .d
-            .previous
-            .get_or_insert_with(|| (self.d.qdd.clone(), h));
-        std::mem::swap(prev, &mut self.d.qdd);
-        *h_prev = h;
+        self.d.history.push(&mut self.d.qdd, h);
         self.d.qdd.copy_from(&w.qdd);
         Ok(())
     }
 
-    /// The output sample at the current state. After a step `self.d.eval` already holds the evaluation at
-    /// the converged state (the loop stops right after evaluating it); `fresh` re-evaluates (t = 0).
-    fn sample(&mut self, t: f64, fresh: bool) -> Sample {
-        let (q, v, qdd) = (self.d.q.clone(), self.d.v.clone(), self.d.qdd.clone());
+    /// The output sample at the current state into `out` (its vectors refilled in place). After a step
+    /// `self.d.eval` already holds the evaluation at the converged state (the loop stops right after
+    /// evaluating it); `fresh` re-evaluates (t = 0).
+    fn sample_into(&mut self, t: f64, fresh: bool, out: &mut Sample) {
+        let d = &mut self.d;
         if fresh {
-            self.residual(&q, &v, &qdd);
+            let c = Coordinates {
+                q: d.q.as_slice(),
+                qd: d.v.as_slice(),
+                qdd: d.qdd.as_slice(),
+            };
+            evaluate_at(self.sys, self.opts.contact, (&d.u, &d.ud), c, &mut d.eval);
         }
-        let e = &self.d.eval;
-        let sensor_accelerations = self
-            .sys
-            .model
-            .sensors
-            .iter()
-            .map(|s| {
+        let e = &d.eval;
+        out.t = t;
+        for (v, from) in [
+            (&mut out.q, d.q.as_slice()),
+            (&mut out.qd, d.v.as_slice()),
+            (&mut out.qdd, d.qdd.as_slice()),
+            (&mut out.u, &d.u),
+            (&mut out.ud, &d.ud),
+            (&mut out.udd, &d.udd),
+        ] {
+            v.clear();
+            v.extend_from_slice(from);
+        }
+        out.support_forces.clear();
+        out.support_forces
+            .extend(e.support_forces.iter().map(|f| to_array(*f)));
+        out.coupling_forces.clear();
+        out.coupling_forces
+            .extend(e.couplings.iter().map(|c| [c.normal_force, c.shear_force]));
+        out.sensor_accelerations.clear();
+        out.sensor_accelerations
+            .extend(self.sys.model.sensors.iter().map(|s| {
                 let (_, _, a) = e.frames[s.at.body].point(s.at.point);
                 [a.x(), a.z(), e.frames[s.at.body].alpha]
-            })
-            .collect();
-        Sample {
-            t,
-            q: q.as_slice().to_vec(),
-            qd: v.as_slice().to_vec(),
-            qdd: qdd.as_slice().to_vec(),
-            u: self.d.u.clone(),
-            ud: self.d.ud.clone(),
-            udd: self.d.udd.clone(),
-            support_forces: e.support_forces.iter().map(|f| to_array(*f)).collect(),
-            coupling_forces: e
-                .couplings
-                .iter()
-                .map(|c| [c.normal_force, c.shear_force])
-                .collect(),
-            sensor_accelerations,
-        }
+            }));
     }
 }
