@@ -212,16 +212,7 @@ pub fn ride(
         debug_assert_eq!(u.len(), n_inputs);
     };
     let channels = super::responding(lin, sys.model.sensors.len());
-    let mut meters: Vec<(WeightingFilter, MetricsAccumulator, f64)> = channels
-        .iter()
-        .map(|&(_, d)| {
-            (
-                WeightingFilter::new(super::weighting_of(d), fs),
-                MetricsAccumulator::new(fs),
-                0.0,
-            )
-        })
-        .collect();
+    let mut meters = Meters::new(&channels, fs);
     let total = drive.window_start + drive.window;
     let steps = (total / opts.dt).round() as usize;
     let first = steps - (drive.window / opts.dt).round() as usize;
@@ -240,14 +231,7 @@ pub fn ride(
     let mut count = 0usize;
     simulate_observed(sys, &input, &sim, &mut |_| {}, &mut |sample| {
         let evaluated = k > first || (first == 0 && k == 0);
-        for ((filter, metrics, sq), &(s, d)) in meters.iter_mut().zip(&channels) {
-            let a = sample.sensor_accelerations[s][d.index()];
-            let w = filter.process(a);
-            if evaluated {
-                metrics.push(w);
-                *sq += a * a;
-            }
-        }
+        meters.push(&channels, sample, evaluated);
         if evaluated {
             for (n, &c) in lifted.iter_mut().zip(&contacts) {
                 *n += usize::from(sample.coupling_forces[c][0] == 0.0);
@@ -261,7 +245,8 @@ pub fn ride(
         observe(sample);
         Ok(())
     })?;
-    let sensors = sensor_results(sys, &meters, &channels, count);
+    meters.flush();
+    let sensors = sensor_results(sys, &meters.meters, &channels, count);
     let lift_off = contacts
         .iter()
         .zip(&lifted)
@@ -288,6 +273,68 @@ pub fn ride(
         road_periods: (drive.periods > 1.0)
             .then(|| (drive.periods as usize, drive.window * speed / drive.periods)),
     })
+}
+
+/// Samples gathered per channel before they pass the weighting filters and the metrics as one block: the
+/// block path keeps a filter's state in registers, with the same arithmetic as sample by sample (so the
+/// same results to the bit), where one sample at a time was an eighth of a ride's step.
+const BLOCK: usize = 256;
+
+/// Every evaluated channel's weighting filter, metrics and sum of squares, and the block being gathered.
+struct Meters {
+    meters: Vec<(WeightingFilter, MetricsAccumulator, f64)>,
+    /// Each channel's unweighted samples of the block.
+    raw: Vec<Vec<f64>>,
+    weighted: Vec<f64>,
+    /// Where in the block the evaluated samples start (they are a suffix of the run), if they have.
+    evaluated_from: Option<usize>,
+}
+
+impl Meters {
+    fn new(channels: &[(usize, Direction)], fs: f64) -> Self {
+        Meters {
+            meters: channels
+                .iter()
+                .map(|&(_, d)| {
+                    let filter = WeightingFilter::new(super::weighting_of(d), fs);
+                    (filter, MetricsAccumulator::new(fs), 0.0)
+                })
+                .collect(),
+            raw: vec![Vec::with_capacity(BLOCK); channels.len()],
+            weighted: vec![0.0; BLOCK],
+            evaluated_from: None,
+        }
+    }
+
+    /// Gathers a sample's accelerations; `evaluated` once the evaluation window has opened.
+    fn push(&mut self, channels: &[(usize, Direction)], sample: &Sample, evaluated: bool) {
+        let len = self.raw.first().map_or(0, Vec::len);
+        if evaluated && self.evaluated_from.is_none() {
+            self.evaluated_from = Some(len);
+        }
+        for (raw, &(s, d)) in self.raw.iter_mut().zip(channels) {
+            raw.push(sample.sensor_accelerations[s][d.index()]);
+        }
+        if len + 1 == BLOCK {
+            self.flush();
+        }
+    }
+
+    /// Filters the gathered block and adds its evaluated part to the metrics.
+    fn flush(&mut self) {
+        for ((filter, metrics, sq), raw) in self.meters.iter_mut().zip(&mut self.raw) {
+            let w = &mut self.weighted[..raw.len()];
+            filter.process_block(raw, w);
+            if let Some(from) = self.evaluated_from {
+                metrics.push_block(&w[from..]);
+                for a in &raw[from..] {
+                    *sq += a * a;
+                }
+            }
+            raw.clear();
+        }
+        self.evaluated_from = self.evaluated_from.map(|_| 0);
+    }
 }
 
 /// Each evaluated sensor direction's r.m.s., a_w, VDV, MTVV and crest factor over the `count` samples.

@@ -90,8 +90,17 @@ pub enum SimulationError {
     NonFinite(f64),
 }
 
-/// Steps between Jacobian refreshes when nothing else asks for one (geometry drifts slowly).
-const REFRESH_EVERY: usize = 64;
+/// Steps after which the Jacobian is refreshed whatever the convergence (geometry drifts slowly).
+const REFRESH_EVERY: usize = 1024;
+
+/// The Jacobian is refreshed once the Newton corrections its age has cost (beyond one per step, since it
+/// was made) add up to this many per coordinate (a rent-or-buy rule). A refresh costs one dual-number
+/// evaluation per column, each about two f64 evaluations (callgrind, chain14 and the example body); the
+/// rule charges twice that, because part of the extra corrections comes back within a few steps of a
+/// fresh matrix (the example body needs a second correction in most steps either way). A ride's vehicle
+/// converges in one correction for hundreds of steps on an old matrix and is refreshed rarely; a body
+/// whose geometry moves faster sooner (chain14: every ~60 steps, as the fixed period of 64 was).
+const REFRESH_COST_PER_DOF: usize = 4;
 
 /// Generalised-α coefficients.
 #[derive(Debug, Clone, Copy)]
@@ -140,6 +149,8 @@ struct RunData {
     /// The step size the factorised Jacobian was built for.
     lu_h: f64,
     since_refresh: usize,
+    /// Newton corrections beyond one per step since the last refresh.
+    stale_cost: usize,
     contacts: Vec<bool>,
     eval: Evaluation<f64>,
     u: Vec<f64>,
@@ -449,6 +460,7 @@ impl<'a> Stepper<'a> {
                 lu: None,
                 lu_h: 0.0,
                 since_refresh: 0,
+                stale_cost: 0,
                 contacts: Vec::new(),
                 eval: Evaluation::default(),
                 u: vec![0.0; m],
@@ -698,11 +710,15 @@ impl Stepper<'_> {
                 || switched
                 || slow
                 || self.d.since_refresh >= REFRESH_EVERY
+                || self.d.stale_cost >= REFRESH_COST_PER_DOF * self.d.q.len()
                 || self.d.lu_h != h
             {
                 self.d.lu = Some(self.iteration_matrix(bv, bq).lu());
                 self.d.lu_h = h;
                 self.d.since_refresh = 0;
+                self.d.stale_cost = 0;
+            } else if iter > 0 {
+                self.d.stale_cost += 1;
             }
             let w = &mut self.d.scratch;
             w.delta.copy_from_slice(&self.d.eval.residual);
