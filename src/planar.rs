@@ -87,20 +87,20 @@ const REDUCED_RANGE: f64 = 64.0;
 /// [−π/4, π/4]) give sin and cos of the reduced argument, and the quadrant n mod 4 places them. Agrees
 /// with `f64::sin_cos` to one ulp (tests below); see [`REDUCED_RANGE`] for where `f64::sin_cos` is used.
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    // π/2 = PIO2_1 + PIO2_1T: PIO2_1 holds its first 33 bits, so n·PIO2_1 is exact.
-    const INV_PIO2: f64 = 6.366_197_723_675_813_824_33e-1;
-    const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
-    const PIO2_1T: f64 = 6.077_100_506_506_192_249_32e-11;
+    // π/2 = PIO2_1 + PIO2_1T: PIO2_1 holds its first 33 bits, so n·PIO2_1 is exact (fdlibm's pio2_1,
+    // pio2_1t; the coefficients below are fdlibm's to the bit, written in their shortest form).
+    const PIO2_1: f64 = 1.570_796_326_734_125_6;
+    const PIO2_1T: f64 = 6.077_100_506_506_192e-11;
     if x.abs() <= std::f64::consts::FRAC_PI_4 {
         return (kernel_sin(x, 0.0), kernel_cos(x, 0.0));
     }
-    if !(x.abs() < REDUCED_RANGE) {
+    if x.is_nan() || x.abs() >= REDUCED_RANGE {
         return f64::sin_cos(x);
     }
     // Round to the nearest integer by adding and removing 1.5·2⁵² (exact below 2⁵¹; `f64::round` is a
     // library call on the baseline x86-64 target).
     const ROUNDER: f64 = 6_755_399_441_055_744.0;
-    let n = (x * INV_PIO2 + ROUNDER) - ROUNDER;
+    let n = (x * std::f64::consts::FRAC_2_PI + ROUNDER) - ROUNDER;
     let (r, w) = (x - n * PIO2_1, n * PIO2_1T);
     let y0 = r - w;
     if n != 0.0 && y0.abs() < 1e-8 {
@@ -119,12 +119,12 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 /// sin(x + y) for |x| ≤ π/4 and |y| a rounding error of x (fdlibm's degree-13 odd polynomial).
 fn kernel_sin(x: f64, y: f64) -> f64 {
     const S: [f64; 6] = [
-        -1.666_666_666_666_663_243_48e-1,
-        8.333_333_333_322_489_461_24e-3,
-        -1.984_126_982_985_794_931_34e-4,
-        2.755_731_370_707_006_767_89e-6,
-        -2.505_076_025_340_686_341_95e-8,
-        1.589_690_995_211_550_102_21e-10,
+        -0.166_666_666_666_666_32,
+        0.008_333_333_333_322_49,
+        -0.000_198_412_698_298_579_5,
+        2.755_731_370_707_006_8e-6,
+        -2.505_076_025_340_686_3e-8,
+        1.589_690_995_211_55e-10,
     ];
     let z = x * x;
     let v = z * x;
@@ -137,12 +137,12 @@ fn kernel_sin(x: f64, y: f64) -> f64 {
 /// kept so that the result is within an ulp also where cos is near 1/√2.
 fn kernel_cos(x: f64, y: f64) -> f64 {
     const C: [f64; 6] = [
-        4.166_666_666_666_660_190_37e-2,
-        -1.388_888_888_887_410_957_49e-3,
-        2.480_158_728_947_672_941_78e-5,
-        -2.755_731_435_139_066_330_35e-7,
-        2.087_572_321_298_174_827_90e-9,
-        -1.135_964_755_778_819_482_65e-11,
+        0.041_666_666_666_666_6,
+        -0.001_388_888_888_887_411,
+        2.480_158_728_947_673e-5,
+        -2.755_731_435_139_066_3e-7,
+        2.087_572_321_298_175e-9,
+        -1.135_964_755_778_819_5e-11,
     ];
     let z = x * x;
     let r = z * (C[0] + z * (C[1] + z * (C[2] + z * (C[3] + z * (C[4] + z * C[5])))));

@@ -136,7 +136,7 @@ mod tests {
             "postures/driving-hands-wheel.yaml",
             "postures/vehicles/half-car-suspended-seat-normal-backrest-20.yaml",
         ] {
-            let model = Model::load(&root.join(rel)).expect("posture loads");
+            let model = Model::load(root.join(rel)).expect("posture loads");
             let n = model.ndof();
             let q: Vec<f64> = model.posture.iter().map(|x| x + 0.1 * rng.next()).collect();
             let qd: Vec<f64> = (0..n).map(|_| rng.next()).collect();
