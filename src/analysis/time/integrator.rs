@@ -2,7 +2,8 @@
 //! form of Arnold & Brüls (2007), which satisfies the equations of motion exactly at every step (no
 //! averaged forces), so accelerations and support forces are consistent outputs. Newton iterations use
 //! the exact Jacobian M + γ′C + β′K from the dual-number tangent; it is kept between steps (modified
-//! Newton) and refreshed when convergence slows, a unilateral contact opens or closes, or periodically.
+//! Newton) and refreshed when convergence slows, a unilateral contact opens or closes, or once its age
+//! has cost as many extra Newton corrections as a refresh costs (`REFRESH_COST_PER_DOF`).
 //!
 //! Parameters from the spectral radius at infinity ρ∞ ∈ [0, 1]: α_m = (2ρ∞ − 1)/(ρ∞ + 1),
 //! α_f = ρ∞/(ρ∞ + 1), γ = ½ + α_f − α_m, β = ¼(γ + ½)². ρ∞ = 1 is the trapezoidal rule (no numerical
