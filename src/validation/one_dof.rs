@@ -298,6 +298,22 @@ mod tests {
             .collect()
     }
 
+    /// No move of `rel` (relative) in any of the first `free` parameters lowers the cost at `fit`.
+    fn assert_minimum(freqs: &[f64], data: &[C64], fit: &OneDofFit, free: usize, rel: f64) {
+        let p = [fit.f0_hz, fit.zeta, fit.suspended_share];
+        let c = fit_cost(freqs, data, p);
+        for k in 0..free {
+            for sign in [-1.0, 1.0] {
+                let mut q = p;
+                q[k] += sign * rel * p[k];
+                assert!(
+                    fit_cost(freqs, data, q) >= c,
+                    "parameter {k} {sign}: {fit:?}"
+                );
+            }
+        }
+    }
+
     #[test]
     fn the_analytic_gradient_matches_central_differences() {
         let p = [5.3, 0.41, 0.85];
@@ -344,18 +360,7 @@ mod tests {
         let data = curve(&freqs, [4.3, 0.2, 1.1]);
         let fit = fit_1dof(&freqs, &data);
         assert_eq!(fit.suspended_share, 1.0, "{fit:?}");
-        let p = [fit.f0_hz, fit.zeta, 1.0];
-        let c = fit_cost(&freqs, &data, p);
-        for k in 0..2 {
-            for sign in [-1.0, 1.0] {
-                let mut q = p;
-                q[k] += sign * 1e-6 * p[k];
-                assert!(
-                    fit_cost(&freqs, &data, q) >= c,
-                    "parameter {k} {sign}: {fit:?}"
-                );
-            }
-        }
+        assert_minimum(&freqs, &data, &fit, 2, 1e-6);
     }
 
     #[test]
@@ -369,18 +374,6 @@ mod tests {
                 0.01 * ((i * 104729) % 7) as f64 / 7.0,
             );
         }
-        let fit = fit_1dof(&freqs, &data);
-        let p = [fit.f0_hz, fit.zeta, fit.suspended_share];
-        let c = fit_cost(&freqs, &data, p);
-        for k in 0..3 {
-            for sign in [-1.0, 1.0] {
-                let mut q = p;
-                q[k] += sign * 1e-5 * p[k];
-                assert!(
-                    fit_cost(&freqs, &data, q) >= c,
-                    "parameter {k} {sign}: {fit:?}"
-                );
-            }
-        }
+        assert_minimum(&freqs, &data, &fit_1dof(&freqs, &data), 3, 1e-5);
     }
 }
