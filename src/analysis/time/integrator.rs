@@ -98,9 +98,8 @@ const REFRESH_EVERY: usize = 1024;
 /// was made) add up to this many per coordinate (a rent-or-buy rule). A refresh costs one dual-number
 /// evaluation per column, each about two f64 evaluations (callgrind, chain14 and the example body); the
 /// rule charges twice that, because part of the extra corrections comes back within a few steps of a
-/// fresh matrix (the example body needs a second correction in most steps either way). A ride's vehicle
-/// converges in one correction for hundreds of steps on an old matrix and is refreshed rarely; a body
-/// whose geometry moves faster sooner (chain14: every ~60 steps, as the fixed period of 64 was).
+/// fresh matrix. With the cubic Newton start (`History`) chain14, the example body and a ride's vehicle
+/// converge in one correction for hundreds of steps on an old matrix and are refreshed rarely.
 const REFRESH_COST_PER_DOF: usize = 4;
 
 /// Generalised-α coefficients.
@@ -163,53 +162,63 @@ struct RunData {
     history: History,
 }
 
-/// q̈ₙ₋₁, q̈ₙ₋₂ and the lengths of the steps that followed them, newest first (`len` of them known).
-/// Newton starts from the quadratic extrapolation of q̈ through them and q̈ₙ (linear while only one is
-/// known): on a smooth response its error is third order in h, against second order for the linear one,
-/// so the iterate starts closer and a stale iteration matrix converges in fewer evaluations.
+/// How many past step starts' q̈ the Newton start is extrapolated through, besides q̈ₙ.
+const HISTORY: usize = 3;
+
+/// q̈ at the last `HISTORY` step starts and the lengths of the steps that followed them, newest first
+/// (`len` of them known). Newton starts from the Lagrange extrapolation of q̈ through them and q̈ₙ: on a
+/// smooth response its error is of order h^(len+1), so the iterate starts closer and a stale iteration
+/// matrix converges in fewer evaluations.
 struct History {
-    qdd: [DVector<f64>; 2],
-    h: [f64; 2],
+    qdd: [DVector<f64>; HISTORY],
+    h: [f64; HISTORY],
     len: usize,
 }
 
 impl History {
     fn new(n: usize) -> Self {
         History {
-            qdd: [DVector::zeros(n), DVector::zeros(n)],
-            h: [0.0; 2],
+            qdd: std::array::from_fn(|_| DVector::zeros(n)),
+            h: [0.0; HISTORY],
             len: 0,
         }
     }
 
     /// Overwrites `x` (holding q̈ₙ) with its Lagrange extrapolation to a step of length h.
     fn extrapolate(&self, x: &mut DVector<f64>, h: f64) {
-        match self.len {
-            0 => {}
-            1 => {
-                let slope = h / self.h[0];
-                x.zip_apply(&self.qdd[0], |x, p| *x += (*x - p) * slope);
+        if self.len == 0 {
+            return;
+        }
+        // Nodes at 0, −h₁, −(h₁ + h₂), … relative to tₙ, evaluated at +h (3, −3, 1 for three equal steps).
+        let mut nodes = [0.0; HISTORY + 1];
+        for k in 0..self.len {
+            nodes[k + 1] = nodes[k] - self.h[k];
+        }
+        let nodes = &nodes[..=self.len];
+        let mut l = [0.0; HISTORY + 1];
+        for (i, li) in l.iter_mut().enumerate().take(nodes.len()) {
+            *li = nodes
+                .iter()
+                .enumerate()
+                .filter(|&(j, _)| j != i)
+                .fold(1.0, |p, (_, &tj)| p * (h - tj) / (nodes[i] - tj));
+        }
+        for (i, xi) in x.iter_mut().enumerate() {
+            let mut sum = l[0] * *xi;
+            for k in 0..self.len {
+                sum += l[k + 1] * self.qdd[k][i];
             }
-            _ => {
-                // Nodes at 0, −h₁ and −(h₁ + h₂) relative to tₙ, evaluated at +h (3, −3, 1 for equal steps).
-                let (h1, h2) = (self.h[0], self.h[1]);
-                let l0 = (h + h1) * (h + h1 + h2) / (h1 * (h1 + h2));
-                let l1 = -h * (h + h1 + h2) / (h1 * h2);
-                let l2 = h * (h + h1) / ((h1 + h2) * h2);
-                x.zip_zip_apply(&self.qdd[0], &self.qdd[1], |x, p, pp| {
-                    *x = l0 * *x + l1 * p + l2 * pp
-                });
-            }
+            *xi = sum;
         }
     }
 
     /// After a step of length h from the state whose q̈ was `old` (which is left holding stale data).
     fn push(&mut self, old: &mut DVector<f64>, h: f64) {
-        let [a, b] = &mut self.qdd;
-        std::mem::swap(a, b);
-        std::mem::swap(a, old);
-        self.h = [h, self.h[0]];
-        self.len = (self.len + 1).min(2);
+        self.qdd.rotate_right(1);
+        std::mem::swap(&mut self.qdd[0], old);
+        self.h.rotate_right(1);
+        self.h[0] = h;
+        self.len = (self.len + 1).min(HISTORY);
     }
 }
 
