@@ -203,7 +203,17 @@ impl History {
                 .filter(|&(j, _)| j != i)
                 .fold(1.0, |p, (_, &tj)| p * (h - tj) / (nodes[i] - tj));
         }
-        for (i, xi) in x.iter_mut().enumerate() {
+        if self.len == HISTORY {
+            // The usual case as one pass without indexing (the same operations in the same order).
+            // Slices, not nalgebra's strided iterators (which cost several times more per element).
+            let [p0, p1, p2] = [0, 1, 2].map(|k| self.qdd[k].as_slice());
+            let x = x.as_mut_slice();
+            for (((xi, a), b), c) in x.iter_mut().zip(p0).zip(p1).zip(p2) {
+                *xi = l[0] * *xi + l[1] * a + l[2] * b + l[3] * c;
+            }
+            return;
+        }
+        for (i, xi) in x.as_mut_slice().iter_mut().enumerate() {
             let mut sum = l[0] * *xi;
             for k in 0..self.len {
                 sum += l[k + 1] * self.qdd[k][i];
