@@ -233,6 +233,21 @@ impl<T: Real> Rot2<T> {
         xz(c * r.x() - s * r.z(), s * r.x() + c * r.z())
     }
 
+    /// R(θ + φ) by the angle-addition formulas, for a constant R(φ) (no `sin_cos`).
+    pub fn turned(self, by: Rot2) -> Self {
+        let ((s, c), (sp, cp)) = (self.sin_cos(), by.sin_cos());
+        Rot2::from_sin_cos((
+            s * T::cst(cp) + c * T::cst(sp),
+            c * T::cst(cp) - s * T::cst(sp),
+        ))
+    }
+
+    /// A rotation of constants in the scalar `T`.
+    pub fn cst(r: Rot2) -> Self {
+        let (s, c) = r.sin_cos();
+        Rot2::from_sin_cos((T::cst(s), T::cst(c)))
+    }
+
     /// The pitched frame's x axis (tangential: forward along the surface), (cos θ, −sin θ), in the parent.
     pub fn x_axis(self) -> Vector2<T> {
         xz(self.cos, -self.sin)
@@ -283,7 +298,12 @@ impl<T: Real> Pose2<T> {
     /// Maps a point given in this frame into the parent frame: o + R(θ) p, the origin added term by term
     /// (`(x + c·p_x) + s·p_z`), the order of the original model loader.
     pub fn apply(&self, p: [T; 2]) -> [T; 2] {
-        let (s, c) = self.pitch.sin_cos();
+        self.apply_rotated(self.rotation(), p)
+    }
+
+    /// [`Pose2::apply`] with the frame's rotation `r` = R(pitch) already made (no `sin_cos`).
+    pub fn apply_rotated(&self, r: Rot2<T>, p: [T; 2]) -> [T; 2] {
+        let (s, c) = r.sin_cos();
         [
             self.x + c * p.x() + s * p.z(),
             self.z - s * p.x() + c * p.z(),

@@ -38,6 +38,15 @@ impl WeightedMeter {
         }
     }
 
+    /// Weighs the next `samples` without counting them in the metrics: the filter settles on what comes
+    /// before an evaluation window (a ride's run-in).
+    pub fn settle_slice(&mut self, samples: &[f64]) {
+        for chunk in samples.chunks(BLOCK) {
+            self.filter
+                .process_block(chunk, &mut self.weighted[..chunk.len()]);
+        }
+    }
+
     /// The metrics of everything pushed so far.
     pub fn metrics(&self) -> SignalMetrics {
         self.metrics.metrics()
@@ -61,6 +70,21 @@ mod tests {
         let mut meter = WeightedMeter::new(Weighting::Wk, fs);
         meter.push_slice(&x[..100]);
         meter.push_slice(&x[100..]);
+        assert_eq!(meter.metrics(), metrics.metrics());
+        // Settled on a run-in, the metrics are those of the samples after it, filtered from the start.
+        let (mut filter, mut metrics) = (
+            WeightingFilter::new(Weighting::Wk, fs),
+            MetricsAccumulator::new(fs),
+        );
+        x[..300].iter().for_each(|&v| {
+            filter.process(v);
+        });
+        x[300..]
+            .iter()
+            .for_each(|&v| metrics.push(filter.process(v)));
+        let mut meter = WeightedMeter::new(Weighting::Wk, fs);
+        meter.settle_slice(&x[..300]);
+        meter.push_slice(&x[300..]);
         assert_eq!(meter.metrics(), metrics.metrics());
     }
 }

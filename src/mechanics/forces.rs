@@ -317,7 +317,7 @@ impl System {
             let theta = T::cst(s.frame.pitch) + u[2];
             // A channel without a pitch input keeps u[2] = 0: R(0) is exactly the identity.
             let (turn, rot) = match fixed {
-                Some(r) => (Rot2::from_sin_cos((T::zero(), T::one())), cst_rot(*r)),
+                Some(r) => (Rot2::from_sin_cos((T::zero(), T::one())), Rot2::cst(*r)),
                 None => (Rot2::new(u[2]), Rot2::new(theta)),
             };
             SupportMotion {
@@ -339,7 +339,7 @@ impl System {
         match end {
             ResolvedEnd::Support { support, point } => {
                 let (s, m) = (&self.model.supports[support], &supports[support]);
-                let rest = constant(placed(&s.frame, self.frame_rotations[support], point));
+                let rest = constant(s.frame.apply_rotated(self.frame_rotations[support], point));
                 let rho = m.turn.apply(rest);
                 EndMotion {
                     p: rho + xz(m.u[0], m.u[1]),
@@ -376,7 +376,7 @@ impl System {
         if spec.b_pitch != 0.0 {
             // An inclined frame fixed on b's body: its axes turn with the body, offset by b_pitch.
             b.theta += T::cst(spec.b_pitch);
-            b.rot = turned(b.rot, self.b_pitch_rotations[i]);
+            b.rot = b.rot.turned(self.b_pitch_rotations[i]);
         }
         let (t, n) = (b.rot.x_axis(), b.rot.z_axis());
         let (d, dd) = (pa - b.p, va - b.v);
@@ -446,27 +446,6 @@ impl System {
             series_rate: [0, 1].map(|k| spec.series[k].map_or(T::zero(), |s| c.qd[s.dof])),
         }
     }
-}
-
-/// `frame.apply(p)` with the frame's rotation already known: the same operations in the same order.
-fn placed(frame: &Pose2, r: Rot2, p: [f64; 2]) -> [f64; 2] {
-    let (s, c) = r.sin_cos();
-    [frame.x + c * p[0] + s * p[1], frame.z - s * p[0] + c * p[1]]
-}
-
-/// R(θ + φ) from R(θ) and the constant R(φ), by the angle-addition formulas.
-fn turned<T: Real>(r: Rot2<T>, by: Rot2) -> Rot2<T> {
-    let ((s, c), (sp, cp)) = (r.sin_cos(), by.sin_cos());
-    Rot2::from_sin_cos((
-        s * T::cst(cp) + c * T::cst(sp),
-        c * T::cst(cp) - s * T::cst(sp),
-    ))
-}
-
-/// A rotation of constants in the scalar `T`.
-fn cst_rot<T: Real>(r: Rot2) -> Rot2<T> {
-    let (s, c) = r.sin_cos();
-    Rot2::from_sin_cos((T::cst(s), T::cst(c)))
 }
 
 /// A unilateral contact's normal force, shear and moment from its laws' `fnorm`, `fshear`, `moment`.

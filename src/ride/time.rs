@@ -14,7 +14,7 @@ use super::{Axle, RideError, RoadLoad, SensorResult};
 use crate::analysis::time::integrator::{simulate_observed, SimulationOptions};
 use crate::analysis::time::trajectory::Sample;
 use crate::analysis::LinearModel;
-use crate::exposure::{MetricsAccumulator, WeightingFilter};
+use crate::exposure::WeightedMeter;
 use crate::mechanics::System;
 use crate::model::Direction;
 use crate::ride::road::{RandomRoad, Road, RoadSpec};
@@ -275,17 +275,16 @@ pub fn ride(
     })
 }
 
-/// Samples gathered per channel before they pass the weighting filters and the metrics as one block: the
-/// block path keeps a filter's state in registers, with the same arithmetic as sample by sample (so the
-/// same results to the bit), where one sample at a time was an eighth of a ride's step.
+/// Samples gathered per channel before they pass the weighting filters and the metrics as one block
+/// ([`WeightedMeter`]: the same results to the bit as sample by sample, where one sample at a time was an
+/// eighth of a ride's step).
 const BLOCK: usize = 256;
 
-/// Every evaluated channel's weighting filter, metrics and sum of squares, and the block being gathered.
+/// Every evaluated channel's weighted meter and sum of squares, and the block being gathered.
 struct Meters {
-    meters: Vec<(WeightingFilter, MetricsAccumulator, f64)>,
+    meters: Vec<(WeightedMeter, f64)>,
     /// Each channel's unweighted samples of the block.
     raw: Vec<Vec<f64>>,
-    weighted: Vec<f64>,
     /// Where in the block the evaluated samples start (they are a suffix of the run), if they have.
     evaluated_from: Option<usize>,
 }
@@ -295,13 +294,9 @@ impl Meters {
         Meters {
             meters: channels
                 .iter()
-                .map(|&(_, d)| {
-                    let filter = WeightingFilter::new(super::weighting_of(d), fs);
-                    (filter, MetricsAccumulator::new(fs), 0.0)
-                })
+                .map(|&(_, d)| (WeightedMeter::new(super::weighting_of(d), fs), 0.0))
                 .collect(),
             raw: vec![Vec::with_capacity(BLOCK); channels.len()],
-            weighted: vec![0.0; BLOCK],
             evaluated_from: None,
         }
     }
@@ -320,16 +315,14 @@ impl Meters {
         }
     }
 
-    /// Filters the gathered block and adds its evaluated part to the metrics.
+    /// Weighs the gathered block: the run-in settles the filters, the evaluated part is measured.
     fn flush(&mut self) {
-        for ((filter, metrics, sq), raw) in self.meters.iter_mut().zip(&mut self.raw) {
-            let w = &mut self.weighted[..raw.len()];
-            filter.process_block(raw, w);
-            if let Some(from) = self.evaluated_from {
-                metrics.push_block(&w[from..]);
-                for a in &raw[from..] {
-                    *sq += a * a;
-                }
+        for ((meter, sq), raw) in self.meters.iter_mut().zip(&mut self.raw) {
+            let (run_in, evaluated) = raw.split_at(self.evaluated_from.unwrap_or(raw.len()));
+            meter.settle_slice(run_in);
+            meter.push_slice(evaluated);
+            for a in evaluated {
+                *sq += a * a;
             }
             raw.clear();
         }
@@ -340,15 +333,15 @@ impl Meters {
 /// Each evaluated sensor direction's r.m.s., a_w, VDV, MTVV and crest factor over the `count` samples.
 fn sensor_results(
     sys: &System,
-    meters: &[(WeightingFilter, MetricsAccumulator, f64)],
+    meters: &[(WeightedMeter, f64)],
     channels: &[(usize, Direction)],
     count: usize,
 ) -> Vec<SensorResult> {
     meters
         .iter()
         .zip(channels)
-        .map(|((_, metrics, sq), &(s, d))| {
-            let m = metrics.metrics();
+        .map(|((meter, sq), &(s, d))| {
+            let m = meter.metrics();
             SensorResult {
                 sensor: sys.model.sensors[s].name.clone(),
                 direction: d,

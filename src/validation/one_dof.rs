@@ -3,9 +3,9 @@
 //! apparent mass (docs/validation.md, "The 1-DoF fit").
 //!
 //! The fit is a coarse grid search for the start, then Levenberg–Marquardt with the model's analytic
-//! Jacobian. It is a three-parameter least-squares problem whose Gauss–Newton steps converge
-//! quadratically near the minimum, so it takes a handful of iterations where a simplex search took
-//! hundreds of cost evaluations (it ran once per Monte Carlo variant, 41 % of a batch's time).
+//! Jacobian: about ten Gauss–Newton steps (linear convergence, the residual at the minimum being large)
+//! where a simplex search took hundreds of cost evaluations (it ran once per Monte Carlo variant, 41 % of
+//! a batch's time).
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -53,24 +53,6 @@ fn suspended_at(s: f64, zeta: f64) -> C64 {
 pub fn fairley_griffin_normalised_am(target: &OneDofTarget, f: f64) -> C64 {
     let (f0, z) = (target.f0_hz, target.zeta);
     one_dof(f, f0, z, 1.0) / one_dof(0.5, f0, z, 1.0)
-}
-
-/// Whether (f0, ζ, r) describes a body: f0 > 0, ζ > 0, 0 ≤ r ≤ 1.
-fn admissible([f0, zeta, r]: [f64; 3]) -> bool {
-    f0 > 0.0 && zeta > 0.0 && (0.0..=1.0).contains(&r)
-}
-
-fn fit_cost(freqs: &[f64], data: &[C64], p: [f64; 3]) -> f64 {
-    if !admissible(p) {
-        return f64::INFINITY;
-    }
-    let [f0, zeta, r] = p;
-    let norm = one_dof(0.5, f0, zeta, r);
-    freqs
-        .iter()
-        .zip(data)
-        .map(|(&f, d)| (one_dof(f, f0, zeta, r) / norm - d).norm_sqr())
-        .sum()
 }
 
 /// AM/(m0 + m1) at the frequency ratio s = f/f0 and its derivatives by (f0, ζ, r). With D = 1 − s² + 2iζs,
@@ -165,14 +147,15 @@ fn settled(p: [f64; 3], q: [f64; 3]) -> bool {
     (0..3).all(|k| (q[k] - p[k]).abs() <= 1e-9 * p[k].abs().max(1e-3))
 }
 
-/// Levenberg–Marquardt (Marquardt's scaling by the diagonal of JᵀJ) from `p0`, until a step changes no
+/// Levenberg–Marquardt (Marquardt's scaling by the diagonal of JᵀJ) from `p0`, to the minimum and its
+/// cost; until a step changes no
 /// parameter by more than 1e-9 (relative; the simplex search this replaced stopped at a spread of 1e-8).
 /// That is about the cost's rounding floor: a parameter 1e-9 from the minimum changes the cost by some
 /// 1e-18 to 1e-16 of itself, so smaller steps no longer lower it reliably.
 ///
 /// The residual at the minimum is not small (a body is no 1-DoF model), so Gauss–Newton converges
 /// linearly here, gaining one to two digits a step: about ten steps.
-fn levenberg_marquardt(freqs: &[f64], data: &[C64], p0: [f64; 3]) -> [f64; 3] {
+fn levenberg_marquardt(freqs: &[f64], data: &[C64], p0: [f64; 3]) -> ([f64; 3], f64) {
     let mut p = p0;
     let (mut jtj, mut jte, mut cost) = normal_equations(freqs, data, p);
     let mut lambda = 1e-3;
@@ -203,36 +186,7 @@ fn levenberg_marquardt(freqs: &[f64], data: &[C64], p0: [f64; 3]) -> [f64; 3] {
             }
         }
     }
-    p
-}
-
-/// Σ|h|², Σh and Σ h d̄ of the suspended response h at natural frequency `f0` over `fs`, for each damping
-/// ratio of `zetas`. The damping ratios are the inner loop, each with its own sums taken in the order of
-/// the frequencies: independent lanes, so the divisions vectorise.
-fn suspended_sums<const N: usize>(
-    f0: f64,
-    zetas: &[f64; N],
-    fs: &[f64],
-    ds: &[C64],
-) -> [(f64, C64, C64); N] {
-    let (mut hh, mut shr, mut shi, mut hdr, mut hdi) =
-        ([0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N]);
-    for (&f, d) in fs.iter().zip(ds) {
-        let s = f / f0;
-        let s2 = s * s;
-        for j in 0..N {
-            // `suspended_at(s, ζ)` written out in reals, the same operations in the same order.
-            let zs = 2.0 * zetas[j] * s;
-            let inv = 1.0 / ((1.0 - s2) * (1.0 - s2) + zs * zs);
-            let (re, im) = ((1.0 - s2 + zs * zs) * inv, -zs * s2 * inv);
-            hh[j] += re * re + im * im;
-            shr[j] += re;
-            shi[j] += im;
-            hdr[j] += re * d.re + im * d.im;
-            hdi[j] += im * d.re - re * d.im;
-        }
-    }
-    std::array::from_fn(|j| (hh[j], C64::new(shr[j], shi[j]), C64::new(hdr[j], hdi[j])))
+    (p, cost)
 }
 
 /// The coarse grid's best (f0, ζ, r) on about 40 of the frequencies: f0 1–20 Hz, ζ 0.1–1.5, r 0.2–1.
@@ -249,16 +203,26 @@ fn coarse_start(freqs: &[f64], data: &[C64]) -> [f64; 3] {
     let sum_dd: f64 = ds.iter().map(|d| d.norm_sqr()).sum();
     let n = ds.len() as f64;
     let mut best = ([5.0, 0.5, 0.8], f64::INFINITY);
-    let zetas: [f64; 15] = std::array::from_fn(|j| 0.1 * (j + 1) as f64);
+    let mut s = vec![0.0; fs.len()];
     for i in 1..=20 {
         let f0 = i as f64;
-        let sums = suspended_sums(f0, &zetas, &fs, &ds);
-        for (&zeta, &(hh, sh, hd)) in zetas.iter().zip(&sums) {
+        for (s, &f) in s.iter_mut().zip(&fs) {
+            *s = f / f0;
+        }
+        for j in 1..=15 {
+            let zeta = 0.1 * j as f64;
+            // With u = (1 − r)/A₀ and v = r/A₀ the residual is u + v h − d, so Σ|u + v h − d|² needs only
+            // Σ|h|², Σh and Σ h d̄ of the suspended response, which do not depend on the share.
+            let (mut hh, mut sh, mut hd) = (0.0, C64::new(0.0, 0.0), C64::new(0.0, 0.0));
+            for (&s, d) in s.iter().zip(&ds) {
+                let h = suspended_at(s, zeta);
+                hh += h.norm_sqr();
+                sh += h;
+                hd += h * d.conj();
+            }
             let h05 = suspended(0.5, f0, zeta);
             for k in 1..=5 {
                 let r = 0.2 * k as f64;
-                // With u = (1 − r)/A₀ and v = r/A₀ the residual is u + v h − d, so Σ|u + v h − d|² needs
-                // only Σ|h|², Σh and Σ h d̄ of the suspended response, which do not depend on the share.
                 let inv = C64::new(1.0, 0.0) / with_share(h05, r);
                 let (u, v) = (inv * (1.0 - r), inv * r);
                 let c = v.norm_sqr() * hh + u.norm_sqr() * n - 2.0 * dot(u, sum_d)
@@ -277,18 +241,37 @@ fn coarse_start(freqs: &[f64], data: &[C64]) -> [f64; 3] {
 /// 0.5 Hz) to a complex normalised apparent mass `data` at `freqs`: a coarse grid, then
 /// Levenberg–Marquardt on every frequency.
 pub fn fit_1dof(freqs: &[f64], data: &[C64]) -> OneDofFit {
-    let p = levenberg_marquardt(freqs, data, coarse_start(freqs, data));
+    let (p, residual) = levenberg_marquardt(freqs, data, coarse_start(freqs, data));
     OneDofFit {
         f0_hz: p[0],
         zeta: p[1],
         suspended_share: p[2],
-        residual: fit_cost(freqs, data, p),
+        residual,
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Whether (f0, ζ, r) describes a body: f0 > 0, ζ > 0, 0 ≤ r ≤ 1.
+    fn admissible([f0, zeta, r]: [f64; 3]) -> bool {
+        f0 > 0.0 && zeta > 0.0 && (0.0..=1.0).contains(&r)
+    }
+
+    /// The cost Σ|AM(f)/AM(0.5 Hz) − data|², computed directly (infinite outside the admissible set).
+    fn fit_cost(freqs: &[f64], data: &[C64], p: [f64; 3]) -> f64 {
+        if !admissible(p) {
+            return f64::INFINITY;
+        }
+        let [f0, zeta, r] = p;
+        let norm = one_dof(0.5, f0, zeta, r);
+        freqs
+            .iter()
+            .zip(data)
+            .map(|(&f, d)| (one_dof(f, f0, zeta, r) / norm - d).norm_sqr())
+            .sum()
+    }
 
     fn curve(freqs: &[f64], p: [f64; 3]) -> Vec<C64> {
         let n = one_dof(0.5, p[0], p[1], p[2]);
@@ -302,6 +285,11 @@ mod tests {
     fn assert_minimum(freqs: &[f64], data: &[C64], fit: &OneDofFit, free: usize, rel: f64) {
         let p = [fit.f0_hz, fit.zeta, fit.suspended_share];
         let c = fit_cost(freqs, data, p);
+        // The residual the fit reports is the cost at its parameters.
+        assert!(
+            (fit.residual - c).abs() <= 1e-12 * c.max(1e-300),
+            "{fit:?} vs {c}"
+        );
         for k in 0..free {
             for sign in [-1.0, 1.0] {
                 let mut q = p;

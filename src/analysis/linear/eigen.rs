@@ -319,7 +319,7 @@ fn times_upper(u: &DMatrix<C64>, y: &DMatrix<C64>) -> DMatrix<C64> {
     let mut v = DMatrix::zeros(u.nrows(), y.ncols());
     for k in 0..y.ncols() {
         let mut col = v.column_mut(k);
-        for j in 0..=k.min(u.ncols().saturating_sub(1)) {
+        for j in 0..=k {
             col.axpy(y[(j, k)], &u.column(j), C64::new(1.0, 0.0));
         }
     }

@@ -158,7 +158,7 @@ struct RunData {
     udd: Vec<f64>,
     /// Reused storage of the step, so that a step allocates nothing.
     scratch: Scratch,
-    /// q̈ at the last two step starts: Newton starts from the extrapolation of q̈.
+    /// q̈ at the last `HISTORY` step starts: Newton starts from the extrapolation of q̈.
     history: History,
 }
 
