@@ -42,6 +42,8 @@ impl<T: Real> FrameMotion<T> {
     }
 
     /// Position, velocity and acceleration of a body-fixed point r.
+    // Called once per sensor, body and coupling end in every evaluation: worth inlining where it is used.
+    #[inline]
     pub fn point(&self, r: [f64; 2]) -> (Vector2<T>, Vector2<T>, Vector2<T>) {
         let rho = self.offset(r);
         let w2 = self.omega * self.omega;
